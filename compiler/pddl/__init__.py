@@ -1,0 +1,1 @@
+"""PDDL front end (text -> IR) and writer (IR -> canonical text)."""
