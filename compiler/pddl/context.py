@@ -104,11 +104,16 @@ class NameTable:
     scope: Scope
     entries: dict = field(default_factory=dict)
 
+    first: dict = field(default_factory=dict)
+
     def add(self, node: SExp, name: str, value) -> None:
         key = name.lower()
         if key in self.entries:
-            self.scope.fail(node, f"duplicate {self.kind} '{name}'")
+            where = self.first.get(key)
+            at = f" (first declared at {where.line}:{where.col})" if where else ""
+            self.scope.fail(node, f"duplicate {self.kind} '{name}'{at}")
         self.entries[key] = value
+        self.first[key] = self.scope.where(node)
 
     def frozen(self) -> Mapping:
         return MappingProxyType(dict(self.entries))

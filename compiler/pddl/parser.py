@@ -384,16 +384,18 @@ class _ProblemReader:
                 value = term(value, scope)
             else:
                 value = number(value, scope)
-            return ir.FluentInit(self._ground(fluent(item[1], scope), item[1]), value)
+            return ir.FluentInit(fluent(self._ground(item[1]), scope), value)
         return self._ground_atom(item)
 
     def _ground_atom(self, node: SList) -> ir.Atom:
-        return self._ground(atom(node, self.scope), node)
+        return atom(self._ground(node), self.scope)
 
-    def _ground(self, value, node: SList):
-        if any(isinstance(a, ir.Var) for a in value.args):
-            self.scope.fail(node, "expected a ground fact (objects only), found a variable")
-        return value
+    def _ground(self, node: SExp) -> SExp:
+        """Initial facts name objects only: refuse a variable before lookup."""
+        for arg in (node[1:] if isinstance(node, SList) else ()):
+            if isinstance(arg, str) and arg.startswith("?"):
+                self.scope.fail(arg, f"initial facts are ground: expected an object, found '{arg}'")
+        return node
 
     def _goal(self, node: Optional[SList]) -> Optional[ir.Formula]:
         if node is None:

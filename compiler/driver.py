@@ -1,0 +1,145 @@
+"""The stages in order, one call each: the table of contents of owl2pddl.
+
+    read PDDL -> parse (IR) -> populate (RDF) -> save KB        import_pddl
+    load KB -> extract (IR) -> write PDDL                       compile_kb
+    parse -> populate -> save -> load -> extract -> compare     roundtrip
+
+Every stage is timed at debug level.  Nothing here prints or exits; the CLI
+formats what these functions return or raise.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Optional, Sequence
+
+from . import ir
+from .errors import Owl2PddlError
+from .timing import timing
+
+
+@dataclass(frozen=True)
+class Compiled:
+    domain_text: str
+    problem_text: Optional[str] = None
+
+
+@dataclass(frozen=True)
+class ImportReport:
+    kb_id: str
+    problems: tuple[str, ...]
+    triples: int
+
+
+@dataclass(frozen=True)
+class RoundtripReport:
+    difference: Optional[str]  # None: nothing was lost
+
+    @property
+    def ok(self) -> bool:
+        return self.difference is None
+
+
+def read_text(path: str | os.PathLike) -> str:
+    """A PDDL file as text, or a one-line error naming the file."""
+    name = str(path)
+    try:
+        data = Path(path).read_bytes()
+    except OSError as exc:
+        raise Owl2PddlError(f"cannot read file: {exc.strerror}", name) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise Owl2PddlError(f"not UTF-8 text (byte {exc.start})", name) from None
+
+
+def read_pddl(domain_file: str, problem_files: Sequence[str] = ()) -> tuple[ir.Domain, list[ir.Problem]]:
+    from .pddl.parser import parse_domain, parse_problem
+
+    with timing("parse domain"):
+        domain = parse_domain(read_text(domain_file), str(domain_file))
+    with timing(f"parse {len(problem_files)} problem(s)"):
+        problems = [parse_problem(read_text(p), str(p), domain) for p in problem_files]
+    return domain, problems
+
+
+def import_pddl(kb_path: str, domain_file: str, problem_files: Sequence[str] = (), *,
+                kb_id: Optional[str] = None, description: Optional[str] = None,
+                replace: bool = False) -> ImportReport:
+    """Store a domain (and problems) read from PDDL files in a KB file."""
+    domain, problems = read_pddl(domain_file, problem_files)
+    return import_ir(kb_path, domain, problems, kb_id=kb_id, description=description,
+                     replace=replace)
+
+
+def import_ir(kb_path: str, domain: ir.Domain, problems: Sequence[ir.Problem] = (), *,
+              kb_id: Optional[str] = None, description: Optional[str] = None,
+              replace: bool = False) -> ImportReport:
+    """Store IR in the KB file at ``kb_path`` (created if missing).  The
+    file is replaced atomically, so a failure leaves it as it was."""
+    from .kb.store import import_into, load_kb, save_kb
+
+    kb_id = kb_id or domain.name
+    with timing("load kb"):
+        graph = load_kb(kb_path)
+    with timing("populate"):
+        graph = import_into(graph, kb_id, domain, problems, description=description, replace=replace)
+    with timing("save kb"):
+        save_kb(graph, kb_path)
+    return ImportReport(kb_id, tuple(p.name for p in problems), len(graph))
+
+
+def compile_kb(kb_path: str, kb_id: str, problem_name: Optional[str] = None) -> Compiled:
+    from .kb.store import load_kb
+
+    if not Path(kb_path).is_file():
+        raise Owl2PddlError("no such knowledge base file", str(kb_path))
+    with timing("load kb"):
+        graph = load_kb(kb_path)
+    return compile_graph(graph, kb_id, problem_name)
+
+
+def compile_graph(graph, kb_id: str, problem_name: Optional[str] = None) -> Compiled:
+    from .kb.extract import extract_domain, extract_problem
+    from .pddl.writer import write_domain, write_problem
+
+    with timing("extract domain"):
+        domain = extract_domain(graph, kb_id)
+    with timing("write domain"):
+        domain_text = write_domain(domain)
+    if problem_name is None:
+        return Compiled(domain_text)
+    with timing("extract problem"):
+        problem = extract_problem(graph, kb_id, problem_name)
+    with timing("write problem"):
+        return Compiled(domain_text, write_problem(problem))
+
+
+def roundtrip(domain_file: str, problem_files: Sequence[str] = ()) -> RoundtripReport:
+    """Import into a temporary KB file, compile back, and compare the IR
+    (everything PDDL means) and the canonical text (every byte we write)."""
+    from .diff import first_difference
+    from .pddl.parser import parse_domain, parse_problem
+    from .pddl.writer import write_domain, write_problem
+
+    domain, problems = read_pddl(domain_file, problem_files)
+    with tempfile.TemporaryDirectory(prefix="owl2pddl-") as tmp:
+        kb = os.path.join(tmp, "kb.ttl")
+        report = import_ir(kb, domain, problems)
+        compiled = [compile_kb(kb, report.kb_id)]
+        compiled += [compile_kb(kb, report.kb_id, p.name) for p in problems]
+    with timing("compare"):
+        back = parse_domain(compiled[0].domain_text, "<compiled domain>")
+        diff = first_difference(domain, back, "domain")
+        if diff is None and compiled[0].domain_text != write_domain(domain):
+            diff = "domain: the compiled text differs from the canonical text of the original"
+        for original, c in zip(problems, compiled[1:]):
+            if diff is not None:
+                break
+            back_p = parse_problem(c.problem_text, "<compiled problem>", back)
+            diff = first_difference(original, back_p, f"problem {original.name}")
+            if diff is None and c.problem_text != write_problem(original):
+                diff = f"problem {original.name}: the compiled text differs from the canonical text"
+    return RoundtripReport(diff)
