@@ -1,0 +1,30 @@
+; Blocks on a table, moved one at a time by a robot arm with one gripper.
+(define (domain blocksworld)
+  (:requirements :strips :typing)
+  (:types block robot - object)
+  (:predicates
+    (on ?x - block ?y - block)      ; ?x rests directly on ?y
+    (ontable ?x - block)            ; ?x rests on the table
+    (clear ?x - block)              ; nothing rests on ?x
+    (holding ?r - robot ?x - block) ; ?r's gripper holds ?x
+    (handempty ?r - robot))         ; ?r's gripper is empty
+  (:action pick-up
+    :parameters (?r - robot ?x - block)
+    :precondition (and (clear ?x) (ontable ?x) (handempty ?r))
+    :effect (and (holding ?r ?x)
+                 (not (ontable ?x)) (not (clear ?x)) (not (handempty ?r))))
+  (:action put-down
+    :parameters (?r - robot ?x - block)
+    :precondition (holding ?r ?x)
+    :effect (and (ontable ?x) (clear ?x) (handempty ?r)
+                 (not (holding ?r ?x))))
+  (:action stack
+    :parameters (?r - robot ?x - block ?y - block)
+    :precondition (and (holding ?r ?x) (clear ?y))
+    :effect (and (on ?x ?y) (clear ?x) (handempty ?r)
+                 (not (holding ?r ?x)) (not (clear ?y))))
+  (:action unstack
+    :parameters (?r - robot ?x - block ?y - block)
+    :precondition (and (on ?x ?y) (clear ?x) (handempty ?r))
+    :effect (and (holding ?r ?x) (clear ?y)
+                 (not (on ?x ?y)) (not (clear ?x)) (not (handempty ?r)))))
