@@ -197,3 +197,20 @@ BAD_PROBLEMS = [
 def test_bad_problem_gives_one_located_line(label, text, message):
     with pytest.raises(PddlError, match=message):
         parse_problem(text, "p.pddl", parse_domain(bw()))
+
+
+def test_a_derived_predicate_must_be_declared_and_keep_its_arity():
+    undeclared = "(define (domain d) (:predicates (q)) (:derived (r ?x) (q)))"
+    wrong_arity = "(define (domain d) (:predicates (q) (r ?x ?y)) (:derived (r ?x) (q)))"
+    with pytest.raises(PddlError, match=r"^d\.pddl:1:49: error: derived predicate 'r' is not "
+                                        r"declared in :predicates"):
+        parse_domain(undeclared, "d.pddl")
+    with pytest.raises(PddlError, match=r"^d\.pddl:1:58: error: derived predicate 'r' is declared "
+                                        r"with 2 parameters, found 1$"):
+        parse_domain(wrong_arity, "d.pddl")
+
+
+def test_the_domain_reference_of_a_problem_is_spelled_as_the_domain_declares_it():
+    d = parse_domain(bw())
+    p = parse_problem("(define (problem p) (:domain BW) (:objects a - block) (:goal (clear a)))", domain=d)
+    assert p.domain_name == "bw"

@@ -202,12 +202,13 @@ class _DomainReader:
             decl = self._signature(item, "predicate")
             table.add(item, decl.name, decl)
             decls.append(decl)
-        # A derived predicate is usable wherever it stands, declared or not.
+        # PDDL 2.2: a derived predicate is declared in :predicates like any other.
         for axiom in derived:
             head = expect_list(axiom[1] if len(axiom) > 1 else axiom, "(PREDICATE ?x ...)",
                                self.scope, min_len=1)
             if isinstance(head[0], str) and head[0].lower() not in table.entries:
-                table.add(head, str(head[0]), self._signature(head, "derived predicate"))
+                self.scope.fail(head[0], f"derived predicate '{head[0]}' is not declared in "
+                                         ":predicates (declare it there with its parameters)")
         self.scope = replace(self.scope, predicates=table.frozen())
         return tuple(decls)
 
@@ -264,7 +265,11 @@ class _DomainReader:
     def _derived(self, node: SList) -> ir.DerivedPredicate:
         expect_arity(node, 2, ":derived", self.scope)
         head = self._signature(node[1], "derived predicate")
-        name = lookup(self.scope.predicates, node[1][0], "predicate", self.scope).name
+        decl = lookup(self.scope.predicates, node[1][0], "predicate", self.scope)
+        if len(head.params) != len(decl.params):
+            self.scope.fail(node[1], f"derived predicate '{decl.name}' is declared with "
+                                     f"{len(decl.params)} parameters, found {len(head.params)}")
+        name = decl.name
         return ir.DerivedPredicate(name, head.params, formula(node[2], bind(self.scope, head.params)))
 
     def _action(self, node: SList, durative: bool) -> ir.Structure:
@@ -342,7 +347,7 @@ class _ProblemReader:
         if name.lower() != self.domain.name.lower():
             self.scope.fail(node[1], f"problem is for domain '{name}', "
                                      f"but the domain given is '{self.domain.name}'")
-        return name
+        return self.domain.name  # a reference: spelled as declared
 
     def _objects(self, node: Optional[SList]) -> tuple[ir.TypedName, ...]:
         if node is None:
@@ -421,8 +426,6 @@ def _scope_of(domain: ir.Domain, filename: str) -> Scope:
     types = {t.name.lower(): t.name for t in domain.types}
     types.setdefault(ir.OBJECT, ir.OBJECT)
     preds = {p.name.lower(): p for p in domain.predicates}
-    for d in domain.derived:
-        preds.setdefault(d.predicate.lower(), ir.PredicateDecl(d.predicate, d.params))
     return Scope(
         filename,
         types=MappingProxyType(types),
