@@ -18,14 +18,23 @@ import sys
 from pathlib import Path
 from typing import Optional, Sequence
 
+from .inputs import DEFAULT_MAX_BYTES
+
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+
+
+def _options(args: argparse.Namespace):
+    from .driver import Options
+
+    return Options(max_input_bytes=args.max_input_bytes)
 
 
 def _cmd_import(args: argparse.Namespace) -> int:
     from .driver import import_pddl
 
     report = import_pddl(args.kb, args.domain_file, args.problem_files, kb_id=args.as_id,
-                         description=args.description, replace=args.replace)
+                         description=args.description, replace=args.replace,
+                         options=_options(args))
     problems = f" with {len(report.problems)} problem(s)" if report.problems else ""
     print(f"imported {report.kb_id}{problems} into {args.kb} ({report.triples} triples)")
     return EXIT_OK
@@ -34,7 +43,7 @@ def _cmd_import(args: argparse.Namespace) -> int:
 def _cmd_compile(args: argparse.Namespace) -> int:
     from .driver import compile_kb
 
-    compiled = compile_kb(args.kb, args.domain, args.problem)
+    compiled = compile_kb(args.kb, args.domain, args.problem, _options(args))
     if args.output is None:
         sys.stdout.write(compiled.domain_text)
         if compiled.problem_text is not None:
@@ -60,7 +69,7 @@ def _cmd_roundtrip(args: argparse.Namespace) -> int:
     from .driver import roundtrip
 
     files = [args.domain_file, *args.problem_files]
-    report = roundtrip(args.domain_file, args.problem_files)
+    report = roundtrip(args.domain_file, args.problem_files, _options(args))
     if report.ok:
         print(f"roundtrip ok: nothing lost ({', '.join(files)})")
         return EXIT_OK
@@ -78,6 +87,8 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="exit codes: 0 ok, 1 check failed, 2 bad input, 3 internal error")
     parser.add_argument("--version", action="version", version=f"owl2pddl {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log each stage and its time")
+    parser.add_argument("--max-input-bytes", type=int, default=DEFAULT_MAX_BYTES, metavar="N",
+                        help="refuse input files larger than N bytes (default: 128 MiB)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser("import", help="store a PDDL domain (and problems) in a KB file")

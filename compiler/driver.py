@@ -17,7 +17,18 @@ from typing import Optional, Sequence
 
 from . import ir
 from .errors import Owl2PddlError
+from .inputs import DEFAULT_MAX_BYTES, read_limited
 from .timing import timing
+
+
+@dataclass(frozen=True)
+class Options:
+    """What a run may read: passed down, never read from globals."""
+
+    max_input_bytes: int = DEFAULT_MAX_BYTES
+
+
+DEFAULTS = Options()
 
 
 @dataclass(frozen=True)
@@ -42,48 +53,46 @@ class RoundtripReport:
         return self.difference is None
 
 
-def read_text(path: str | os.PathLike) -> str:
+def read_text(path: str | os.PathLike, options: Options = DEFAULTS) -> str:
     """A PDDL file as text, or a one-line error naming the file."""
-    name = str(path)
-    try:
-        data = Path(path).read_bytes()
-    except OSError as exc:
-        raise Owl2PddlError(f"cannot read file: {exc.strerror}", name) from None
+    data = read_limited(path, options.max_input_bytes)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise Owl2PddlError(f"not UTF-8 text (byte {exc.start})", name) from None
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise Owl2PddlError(f"not UTF-8 text (byte {exc.start})", f"{path}:{line}") from None
 
 
-def read_pddl(domain_file: str, problem_files: Sequence[str] = ()) -> tuple[ir.Domain, list[ir.Problem]]:
+def read_pddl(domain_file: str, problem_files: Sequence[str] = (),
+              options: Options = DEFAULTS) -> tuple[ir.Domain, list[ir.Problem]]:
     from .pddl.parser import parse_domain, parse_problem
 
     with timing("parse domain"):
-        domain = parse_domain(read_text(domain_file), str(domain_file))
+        domain = parse_domain(read_text(domain_file, options), str(domain_file))
     with timing(f"parse {len(problem_files)} problem(s)"):
-        problems = [parse_problem(read_text(p), str(p), domain) for p in problem_files]
+        problems = [parse_problem(read_text(p, options), str(p), domain) for p in problem_files]
     return domain, problems
 
 
 def import_pddl(kb_path: str, domain_file: str, problem_files: Sequence[str] = (), *,
                 kb_id: Optional[str] = None, description: Optional[str] = None,
-                replace: bool = False) -> ImportReport:
+                replace: bool = False, options: Options = DEFAULTS) -> ImportReport:
     """Store a domain (and problems) read from PDDL files in a KB file."""
-    domain, problems = read_pddl(domain_file, problem_files)
+    domain, problems = read_pddl(domain_file, problem_files, options)
     return import_ir(kb_path, domain, problems, kb_id=kb_id, description=description,
-                     replace=replace)
+                     replace=replace, options=options)
 
 
 def import_ir(kb_path: str, domain: ir.Domain, problems: Sequence[ir.Problem] = (), *,
               kb_id: Optional[str] = None, description: Optional[str] = None,
-              replace: bool = False) -> ImportReport:
+              replace: bool = False, options: Options = DEFAULTS) -> ImportReport:
     """Store IR in the KB file at ``kb_path`` (created if missing).  The
     file is replaced atomically, so a failure leaves it as it was."""
     from .kb.store import import_into, load_kb, save_kb
 
     kb_id = kb_id or domain.name
     with timing("load kb"):
-        graph = load_kb(kb_path)
+        graph = load_kb(kb_path, max_bytes=options.max_input_bytes)
     with timing("populate"):
         graph = import_into(graph, kb_id, domain, problems, description=description, replace=replace)
     with timing("save kb"):
@@ -91,13 +100,14 @@ def import_ir(kb_path: str, domain: ir.Domain, problems: Sequence[ir.Problem] = 
     return ImportReport(kb_id, tuple(p.name for p in problems), len(graph))
 
 
-def compile_kb(kb_path: str, kb_id: str, problem_name: Optional[str] = None) -> Compiled:
+def compile_kb(kb_path: str, kb_id: str, problem_name: Optional[str] = None,
+               options: Options = DEFAULTS) -> Compiled:
     from .kb.store import load_kb
 
     if not Path(kb_path).is_file():
         raise Owl2PddlError("no such knowledge base file", str(kb_path))
     with timing("load kb"):
-        graph = load_kb(kb_path)
+        graph = load_kb(kb_path, max_bytes=options.max_input_bytes)
     return compile_graph(graph, kb_id, problem_name)
 
 
@@ -117,14 +127,15 @@ def compile_graph(graph, kb_id: str, problem_name: Optional[str] = None) -> Comp
         return Compiled(domain_text, write_problem(problem))
 
 
-def roundtrip(domain_file: str, problem_files: Sequence[str] = ()) -> RoundtripReport:
+def roundtrip(domain_file: str, problem_files: Sequence[str] = (),
+              options: Options = DEFAULTS) -> RoundtripReport:
     """Import into a temporary KB file, compile back, and compare the IR
     (everything PDDL means) and the canonical text (every byte we write)."""
     from .diff import first_difference
     from .pddl.parser import parse_domain, parse_problem
     from .pddl.writer import write_domain, write_problem
 
-    domain, problems = read_pddl(domain_file, problem_files)
+    domain, problems = read_pddl(domain_file, problem_files, options)
     with tempfile.TemporaryDirectory(prefix="owl2pddl-") as tmp:
         kb = os.path.join(tmp, "kb.ttl")
         report = import_ir(kb, domain, problems)

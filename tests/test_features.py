@@ -6,7 +6,7 @@ import pytest
 from owl2pddl.features import expand, ordered, used_features
 from owl2pddl.pddl.parser import parse_domain, parse_problem
 
-from conftest import corpus_pairs
+
 
 
 def features(domain_text: str, problem_text: str | None = None) -> tuple[str, ...]:

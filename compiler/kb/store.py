@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import itertools
 import os
-import tempfile
 from pathlib import Path
 from typing import Iterable, Optional, Union
 from xml.sax import SAXParseException
@@ -28,6 +27,8 @@ from rdflib.plugins.parsers.notation3 import BadSyntax
 from .. import ir
 from .. import vocab as V
 from ..errors import KBError
+from ..fsutil import atomic_write_bytes
+from ..inputs import DEFAULT_MAX_BYTES, check_xml_entities, read_limited
 from .extract import list_problems
 from .index import GraphIndex
 from .iri import check_kb_id, domain_iri, domain_prefix, problem_iri, under
@@ -56,15 +57,20 @@ def new_kb() -> Graph:
     return graph
 
 
-def load_kb(path: PathLike) -> Graph:
-    """The graph stored at ``path``; an empty KB if there is no such file."""
+def load_kb(path: PathLike, *, max_bytes: int = DEFAULT_MAX_BYTES) -> Graph:
+    """The graph stored at ``path``; an empty KB if there is no such file.
+    Files over ``max_bytes`` and unsafe RDF/XML (external or nested
+    entities) are refused before parsing (see ``owl2pddl.inputs``)."""
     path = Path(path)
     fmt = kb_format(path)
     graph = new_kb()
     if not path.exists():
         return graph
+    data = read_limited(path, max_bytes)
+    if fmt == "xml":
+        check_xml_entities(data, str(path), max_bytes)
     try:
-        graph.parse(str(path), format=fmt)
+        graph.parse(data=data, format=fmt, publicID=path.resolve().as_uri())
     except BadSyntax as error:
         raise KBError(f"syntax error: {error._why}", file=f"{path}:{error.lines + 1}") from None
     except SAXParseException as error:
@@ -72,7 +78,7 @@ def load_kb(path: PathLike) -> Graph:
                       file=f"{path}:{error.getLineNumber()}:{error.getColumnNumber()}") from None
     except ParserError as error:
         raise KBError(f"syntax error: {error}", file=_locate(path, str(error))) from None
-    except (ValueError, OSError) as error:
+    except (ValueError, UnicodeDecodeError) as error:
         raise KBError(f"cannot read the KB: {error}", file=str(path)) from None
     return graph
 
@@ -110,38 +116,9 @@ def save_kb(graph: Graph, path: PathLike) -> None:
     data = serialize_kb(graph, kb_format(path))
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        _write_atomically(path, data)
+        atomic_write_bytes(path, data)
     except OSError as error:
         raise KBError(f"cannot write the KB: {error.strerror or error}", file=str(path)) from None
-
-
-def _write_atomically(path: Path, data: bytes) -> None:
-    fd, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as out:
-            out.write(data)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
-    _fsync_directory(path.parent)
-
-
-def _fsync_directory(directory: Path) -> None:
-    """Make the rename durable (POSIX); a no-op where directories cannot be opened."""
-    try:
-        fd = os.open(directory, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
 
 
 # ---------------------------------------------------------------------------
