@@ -17,7 +17,7 @@ from __future__ import annotations
 import itertools
 import os
 from pathlib import Path
-from typing import Iterable, Optional, Union
+from typing import Iterable, Mapping, Optional, Union
 from xml.sax import SAXParseException
 
 from rdflib import Graph, Literal, URIRef
@@ -30,6 +30,7 @@ from ..errors import KBError
 from ..fsutil import atomic_write_bytes
 from ..inputs import DEFAULT_MAX_BYTES, check_xml_entities, read_limited
 from .extract import list_problems
+from .glosses import gloss_triples
 from .index import GraphIndex
 from .iri import check_kb_id, domain_iri, domain_prefix, problem_iri, under
 from .populate import domain_triples, problem_triples
@@ -131,10 +132,11 @@ def holds_domain(graph: Graph, kb_id: str) -> bool:
 
 def import_into(graph: Graph, kb_id: str, domain: ir.Domain,
                 problems: Iterable[ir.Problem] = (), description: Optional[str] = None,
-                replace: bool = False) -> Graph:
+                replace: bool = False, glosses: Optional[Mapping] = None) -> Graph:
     """A new graph: ``graph`` plus ``domain`` and ``problems`` under
-    ``kb_id``.  An id already in use is refused unless ``replace``, which
-    first removes the old domain with all its problems."""
+    ``kb_id``, with ``glosses`` (``{kind: {name: text}}``) as rdfs:comment.
+    An id already in use is refused unless ``replace``, which first removes
+    the old domain with all its problems."""
     check_kb_id(kb_id)
     problems = tuple(problems)
     _check_unique([p.name for p in problems], kb_id)
@@ -146,7 +148,10 @@ def import_into(graph: Graph, kb_id: str, domain: ir.Domain,
     for position, problem in enumerate(problems):
         triples += problem_triples(problem, kb_id)
         triples.append((problem_iri(kb_id, problem.name), V.hasPosition, Literal(position)))
-    return _copy(graph, without=domain_prefix(kb_id) if occupied else None, extra=triples)
+    out = _copy(graph, without=domain_prefix(kb_id) if occupied else None, extra=triples)
+    for triple in gloss_triples(out, kb_id, glosses or {}):
+        out.add(triple)
+    return out
 
 
 def import_problem(graph: Graph, kb_id: str, problem: ir.Problem, replace: bool = False) -> Graph:
