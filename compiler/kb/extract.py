@@ -13,11 +13,13 @@ and a missing or dangling link, two values for a functional link, an index
 gap, a node of unknown kind or owned by another domain or problem is a
 ``KBError`` whose breadcrumb leads from the domain to the node.  Only
 asserted triples are read; ``rdfs:subClassOf`` axioms and anything a
-reasoner may add (inferred types) are ignored.
+reasoner may add (inferred types) are ignored -- except that
+``extract_problem`` takes ``object_types``, the PDDL types a reasoner
+inferred for objects that declare none (``check.reason.inferred_object_types``).
 """
 from __future__ import annotations
 
-from typing import Union
+from typing import Mapping, Optional, Union
 
 from rdflib import Graph, URIRef
 
@@ -61,12 +63,18 @@ def extract_domain(graph: GraphLike, kb_id: str) -> ir.Domain:
     return _DomainReader(as_index(graph), kb_id).domain()
 
 
-def extract_problem(graph: GraphLike, kb_id: str, name: str) -> ir.Problem:
-    """Problem ``name`` (compared case-insensitively) of domain ``kb_id``."""
+def extract_problem(graph: GraphLike, kb_id: str, name: str,
+                    object_types: Optional[Mapping[str, str]] = None) -> ir.Problem:
+    """Problem ``name`` (compared case-insensitively) of domain ``kb_id``.
+
+    ``object_types`` (object name -> PDDL type) types the objects that
+    declare no type, as a reasoner inferred them; such an object may then
+    be a ``plan:ProblemObject`` by inference only (the range of
+    ``plan:hasObject``).  Declared types always win."""
     domain = _DomainReader(as_index(graph), kb_id)
     for found, node in domain.problems():
         if found.lower() == name.lower():
-            return _ProblemReader(domain, node).problem()
+            return _ProblemReader(domain, node, object_types or {}).problem()
     known = ", ".join(n for n, _ in domain.problems()) or "none"
     raise KBError(f"no problem named '{name}' (problems of {kb_id}: {known})", breadcrumb=[kb_id])
 
@@ -228,8 +236,9 @@ class _DomainReader:
 
 
 class _ProblemReader:
-    def __init__(self, domain: _DomainReader, node: URIRef):
+    def __init__(self, domain: _DomainReader, node: URIRef, object_types: Mapping[str, str]):
         self._iri = node
+        self._object_types = object_types
         self._r = Reader(domain.index, V.belongsToProblem, node)
         name = self._r.string(node, V.pddlName, domain.crumb)
         self._crumb: Crumb = (f"{domain.crumb[0]}:{name}", None)
@@ -244,8 +253,7 @@ class _ProblemReader:
         for i, node in enumerate(r.children(iri, V.hasObject, V.hasPosition, crumb)):
             here = push(crumb, f"object[{i}]")
             r.enter(node, here)
-            r.expect_type(node, V.ProblemObject, here)
-            objects.append((node, ir.TypedName(r.string(node, V.pddlName, here), trees.type_ref(node, here))))
+            objects.append((node, self._object(trees, node, here)))
         names = Names(declared.predicates, declared.functions,
                       {**declared.constants, **{n: e.name for n, e in objects}}, declared.types)
         trees = TreeReader(r, names)
@@ -259,6 +267,18 @@ class _ProblemReader:
             constraints=_section(r, trees, iri, V.hasTrajectoryConstraints,
                                  V.TrajectoryConstraints, FORMULA, {}, crumb, "constraints"),
             metric=self._metric(trees))
+
+    def _object(self, trees: TreeReader, node, here) -> ir.TypedName:
+        r, inferred = self._r, None
+        if self._object_types and not (r.index.objects(node, V.declaredType)
+                                       or r.index.objects(node, V.eitherType)):
+            inferred = self._object_types.get(r.string(node, V.pddlName, here))
+            if inferred is not None and inferred not in self._domain.names.types.values():
+                fail(here, f"inferred type '{inferred}' is not a type of this domain")
+        if inferred is None:
+            r.expect_type(node, V.ProblemObject, here)
+        name = r.string(node, V.pddlName, here)
+        return ir.TypedName(name, trees.type_ref(node, here) if inferred is None else inferred)
 
     def _init(self, trees: TreeReader) -> tuple:
         r, crumb = self._r, self._crumb
