@@ -14,7 +14,13 @@ install: $(STAMP)
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
+	# torch first and pinned: this build is the CPU one (an unpinned torch
+	# may pull a multi-gigabyte CUDA build); sentence-transformers then
+	# finds it satisfied.
+	$(BIN)/python -m pip install --quiet torch==2.13.0
 	$(BIN)/python -m pip install --quiet -e '.[test]'
+	@! $(BIN)/python -m pip list 2>/dev/null | grep -qi '^nvidia-' || \
+	    echo "make install: note: pip fetched CUDA packages (a GPU build of torch)"
 	touch $(STAMP)
 
 demo: install

@@ -3,7 +3,8 @@
 Exit codes (also in the README):
 
     0  success
-    1  a check failed (roundtrip found a difference)
+    1  a check failed: roundtrip found a difference, lint found problems,
+       or the consistency gate refused to compile
     2  bad input: unreadable or invalid PDDL or KB, unknown id, bad usage
     3  internal error: a bug in owl2pddl (please report it with the traceback)
 
@@ -26,7 +27,22 @@ EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 def _options(args: argparse.Namespace):
     from .driver import Options
 
-    return Options(max_input_bytes=args.max_input_bytes)
+    return Options(max_input_bytes=args.max_input_bytes, check=not getattr(args, "no_check", False))
+
+
+def _glosses(path: Optional[str]):
+    if path is None:
+        return None
+    import json
+
+    from .driver import read_text
+    from .errors import Owl2PddlError
+
+    try:
+        doc = json.loads(read_text(path))
+    except ValueError as exc:
+        raise Owl2PddlError(f"not valid JSON: {exc}", path) from None
+    return doc.get("glosses", doc) if isinstance(doc, dict) else doc
 
 
 def _cmd_import(args: argparse.Namespace) -> int:
@@ -34,7 +50,7 @@ def _cmd_import(args: argparse.Namespace) -> int:
 
     report = import_pddl(args.kb, args.domain_file, args.problem_files, kb_id=args.as_id,
                          description=args.description, replace=args.replace,
-                         options=_options(args))
+                         glosses=_glosses(args.glosses), options=_options(args))
     problems = f" with {len(report.problems)} problem(s)" if report.problems else ""
     print(f"imported {report.kb_id}{problems} into {args.kb} ({report.triples} triples)")
     return EXIT_OK
@@ -43,7 +59,18 @@ def _cmd_import(args: argparse.Namespace) -> int:
 def _cmd_compile(args: argparse.Namespace) -> int:
     from .driver import compile_kb
 
-    compiled = compile_kb(args.kb, args.domain, args.problem, _options(args))
+    from .kb.bundle import bundled_kb_path
+
+    kb = args.kb or str(bundled_kb_path())
+    kb_id = args.domain
+    if args.instruction is not None:
+        selection, refusal = _select(args, kb, args.kb or "the bundled KB")
+        if refusal:
+            print(refusal, file=sys.stderr)
+            return EXIT_CHECK_FAILED
+        kb_id = selection.best.kb_id
+        print(f"owl2pddl: selected {kb_id} ({selection.best.score:.3f})", file=sys.stderr)
+    compiled = compile_kb(kb, kb_id, args.problem, _options(args))
     if args.output is None:
         sys.stdout.write(compiled.domain_text)
         if compiled.problem_text is not None:
@@ -55,6 +82,40 @@ def _cmd_compile(args: argparse.Namespace) -> int:
     if compiled.problem_text is not None:
         written.append(_write(out / "problem.pddl", compiled.problem_text))
     print("wrote " + ", ".join(written))
+    return EXIT_OK
+
+
+def _select(args: argparse.Namespace, kb: str, label: str):
+    """The selection for ``args.instruction`` over ``kb``, and the message
+    saying why nothing fits (``None`` when a domain does)."""
+    from .driver import select_domain
+
+    selection = select_domain(kb, args.instruction, top=args.top, threshold=args.threshold,
+                              options=_options(args))
+    if selection.fits:
+        return selection, None
+    if not selection.candidates:
+        return selection, f"owl2pddl: {label} holds no domains"
+    best = selection.candidates[0]
+    return selection, (f"owl2pddl: no domain in {label} fits the instruction: the closest, "
+                       f"{best.kb_id}, scores {best.score:.3f}, below the threshold "
+                       f"{selection.threshold:.3f} (lower it with --threshold to accept it)")
+
+
+def _cmd_select(args: argparse.Namespace) -> int:
+    from .kb.bundle import bundled_kb_path
+
+    selection, refusal = _select(args, args.kb or str(bundled_kb_path()), args.kb or "the bundled KB")
+    if args.json:
+        import json
+
+        print(json.dumps(selection.to_dict(), indent=1))
+    else:
+        for rank, candidate in enumerate(selection.candidates, 1):
+            print(f"{rank}. {candidate.kb_id} {candidate.score:.3f}")
+    if refusal:
+        print(refusal, file=sys.stderr)
+        return EXIT_CHECK_FAILED
     return EXIT_OK
 
 
@@ -75,6 +136,48 @@ def _cmd_roundtrip(args: argparse.Namespace) -> int:
         return EXIT_OK
     print(f"roundtrip lost information: {report.difference}")
     return EXIT_CHECK_FAILED
+
+
+def _cmd_lint(args: argparse.Namespace) -> int:
+    from .errors import Owl2PddlError
+    from .check.report import Finding, Report, format_report
+    from .kb.store import load_kb
+    from .lint import LintOptions, lint_graph
+
+    options = LintOptions(reason=not args.no_reason)
+    reports, unreadable = [], False
+    for kb in args.kbs:
+        try:
+            graph = load_kb(kb, max_bytes=args.max_input_bytes)
+            reports.append(lint_graph(graph, kb, args.domain, options))
+        except Owl2PddlError as exc:
+            unreadable = True
+            reports.append(Report((Finding(file=kb, check="load", code="unreadable",
+                                           message=exc.message, focus=exc.where or ""),), (kb,)))
+    report = sum(reports[1:], reports[0])
+    sys.stdout.write(format_report(report, args.format))
+    if unreadable:
+        return EXIT_BAD_INPUT
+    return EXIT_OK if report.ok else EXIT_CHECK_FAILED
+
+
+def _selection_options(p: argparse.ArgumentParser, *, top: bool) -> None:
+    """--threshold (and --top): the options of domain selection."""
+    p.add_argument("--threshold", type=float, metavar="X",
+                   help="the least score a domain needs to fit (default 0.19); below it "
+                        "nothing is selected and the exit code is 1")
+    if top:
+        p.add_argument("--top", type=_at_least_one, default=3, metavar="K",
+                       help="how many domains to list, best first (default 3)")
+    else:
+        p.set_defaults(top=1)
+
+
+def _at_least_one(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, not {value}")
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -99,15 +202,41 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--as", dest="as_id", metavar="ID", help="KB id of the domain (default: its PDDL name)")
     p.add_argument("--description", metavar="TEXT", help="a plain-words description of the domain")
     p.add_argument("--replace", action="store_true", help="overwrite a domain already stored under ID")
+    p.add_argument("--glosses", metavar="FILE.json",
+                   help="plain-word glosses to store as rdfs:comment: {kind: {name: text}} for "
+                        "kinds types, predicates, functions, constants, actions (or a meta.json "
+                        "holding them under 'glosses')")
     p.set_defaults(run=_cmd_import)
 
     p = sub.add_parser("compile", help="write PDDL for a domain (and a problem) stored in a KB")
-    p.add_argument("--kb", required=True, metavar="KB.ttl")
-    p.add_argument("--domain", required=True, metavar="ID", help="KB id of the domain")
+    p.add_argument("--kb", metavar="KB.ttl", help="the KB file (default: the bundled robot domains)")
+    which = p.add_mutually_exclusive_group(required=True)
+    which.add_argument("--domain", metavar="ID", help="KB id of the domain")
+    which.add_argument("--instruction", metavar="TEXT",
+                       help="compile the domain that best fits this instruction (see select)")
+    _selection_options(p, top=False)
     p.add_argument("--problem", metavar="NAME", help="PDDL name of a problem of that domain")
     p.add_argument("-o", "--output", metavar="DIR",
                    help="write DIR/domain.pddl (and DIR/problem.pddl); default: print to stdout")
+    p.add_argument("--no-check", action="store_true",
+                   help="skip the consistency gate (SHACL shapes and HermiT) before compiling")
     p.set_defaults(run=_cmd_compile)
+
+    p = sub.add_parser("select", help="rank the KB's domains for a plain-words instruction")
+    p.add_argument("instruction", metavar="INSTRUCTION", help="what the robot should do, in words")
+    p.add_argument("--kb", metavar="KB.ttl", help="the KB file (default: the bundled robot domains)")
+    _selection_options(p, top=True)
+    p.add_argument("--json", action="store_true", help="print the ranking as JSON")
+    p.set_defaults(run=_cmd_select)
+
+    p = sub.add_parser("lint", help="check KBs: SHACL shapes, OWL DL reasoning, trial compile")
+    p.add_argument("kbs", metavar="KB", nargs="+")
+    p.add_argument("--domain", metavar="ID", action="append",
+                   help="check only this domain (and its problems); repeatable")
+    p.add_argument("--format", choices=("text", "json", "github"), default="text",
+                   help="text for people, json for tools, github for workflow annotations")
+    p.add_argument("--no-reason", action="store_true", help="skip HermiT (no Java needed)")
+    p.set_defaults(run=_cmd_lint)
 
     p = sub.add_parser("roundtrip", help="import into a temporary KB, compile back, compare")
     p.add_argument("domain_file", metavar="DOMAIN.pddl")
@@ -120,10 +249,16 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,
                         format="owl2pddl: %(message)s", stream=sys.stderr)
-    from .errors import Owl2PddlError
+    from .errors import CheckFailed, Owl2PddlError
 
     try:
         return args.run(args)
+    except CheckFailed as exc:
+        from .check.report import format_text
+
+        sys.stderr.write(format_text(exc.report))
+        print(str(exc), file=sys.stderr)
+        return EXIT_CHECK_FAILED
     except Owl2PddlError as exc:
         print(str(exc), file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -26,6 +26,7 @@ class Options:
     """What a run may read: passed down, never read from globals."""
 
     max_input_bytes: int = DEFAULT_MAX_BYTES
+    check: bool = True  # run the consistency gate (SHACL + HermiT) before compiling
 
 
 DEFAULTS = Options()
@@ -76,39 +77,68 @@ def read_pddl(domain_file: str, problem_files: Sequence[str] = (),
 
 def import_pddl(kb_path: str, domain_file: str, problem_files: Sequence[str] = (), *,
                 kb_id: Optional[str] = None, description: Optional[str] = None,
-                replace: bool = False, options: Options = DEFAULTS) -> ImportReport:
+                replace: bool = False, glosses=None, options: Options = DEFAULTS) -> ImportReport:
     """Store a domain (and problems) read from PDDL files in a KB file."""
     domain, problems = read_pddl(domain_file, problem_files, options)
     return import_ir(kb_path, domain, problems, kb_id=kb_id, description=description,
-                     replace=replace, options=options)
+                     replace=replace, glosses=glosses, options=options)
 
 
 def import_ir(kb_path: str, domain: ir.Domain, problems: Sequence[ir.Problem] = (), *,
               kb_id: Optional[str] = None, description: Optional[str] = None,
-              replace: bool = False, options: Options = DEFAULTS) -> ImportReport:
+              replace: bool = False, glosses=None, options: Options = DEFAULTS) -> ImportReport:
     """Store IR in the KB file at ``kb_path`` (created if missing).  The
     file is replaced atomically, so a failure leaves it as it was."""
-    from .kb.store import import_into, load_kb, save_kb
+    from .kb.backend import open_kb
 
     kb_id = kb_id or domain.name
-    with timing("load kb"):
-        graph = load_kb(kb_path, max_bytes=options.max_input_bytes)
-    with timing("populate"):
-        graph = import_into(graph, kb_id, domain, problems, description=description, replace=replace)
-    with timing("save kb"):
-        save_kb(graph, kb_path)
-    return ImportReport(kb_id, tuple(p.name for p in problems), len(graph))
+    kb = open_kb(kb_path, max_bytes=options.max_input_bytes)
+    triples = kb.import_domain(kb_id, domain, problems, description=description,
+                               replace=replace, glosses=glosses)
+    return ImportReport(kb_id, tuple(p.name for p in problems), triples)
 
 
 def compile_kb(kb_path: str, kb_id: str, problem_name: Optional[str] = None,
                options: Options = DEFAULTS) -> Compiled:
-    from .kb.store import load_kb
+    from .kb.backend import open_kb
 
-    if not Path(kb_path).is_file():
-        raise Owl2PddlError("no such knowledge base file", str(kb_path))
+    kb = open_kb(kb_path, max_bytes=options.max_input_bytes)
     with timing("load kb"):
-        graph = load_kb(kb_path, max_bytes=options.max_input_bytes)
+        graph = kb.read(kb_id)
+    if options.check:
+        check_kb(graph, str(kb_path), kb_id)
     return compile_graph(graph, kb_id, problem_name)
+
+
+def select_domain(kb_path: str, instruction: str, *, top: int = 3,
+                  threshold: Optional[float] = None, options: Options = DEFAULTS):
+    """Step 1: the KB's domains ranked for ``instruction``, as a
+    ``select.Selection`` (``fits`` is false when none scores ``threshold``)."""
+    from .kb.backend import open_kb
+    from .select import DEFAULT_THRESHOLD, select
+
+    kb = open_kb(kb_path, max_bytes=options.max_input_bytes)
+    with timing("load kb"):
+        graph = kb.read_all()
+    with timing("select domain"):
+        return select(graph, instruction, top=top,
+                      threshold=DEFAULT_THRESHOLD if threshold is None else threshold)
+
+
+def check_kb(graph, kb_file: str, kb_id: str) -> None:
+    """The gate: SHACL and HermiT must agree the domain is consistent and
+    well formed, else ``CheckFailed`` with their report."""
+    from .errors import CheckFailed, KBError
+    from .kb.extract import list_domains
+    from .lint import gate
+
+    if kb_id not in list_domains(graph):
+        raise KBError(f"no domain '{kb_id}' in the KB (it holds: "
+                      f"{', '.join(list_domains(graph)) or 'none'})", file=kb_file)
+    with timing("consistency gate"):
+        report = gate(graph, kb_file, kb_id)
+    if not report.ok:
+        raise CheckFailed(report, kb_file)
 
 
 def compile_graph(graph, kb_id: str, problem_name: Optional[str] = None) -> Compiled:
@@ -139,8 +169,9 @@ def roundtrip(domain_file: str, problem_files: Sequence[str] = (),
     with tempfile.TemporaryDirectory(prefix="owl2pddl-") as tmp:
         kb = os.path.join(tmp, "kb.ttl")
         report = import_ir(kb, domain, problems)
-        compiled = [compile_kb(kb, report.kb_id)]
-        compiled += [compile_kb(kb, report.kb_id, p.name) for p in problems]
+        quick = Options(options.max_input_bytes, check=False)  # lossless-ness only
+        compiled = [compile_kb(kb, report.kb_id, options=quick)]
+        compiled += [compile_kb(kb, report.kb_id, p.name, quick) for p in problems]
     with timing("compare"):
         back = parse_domain(compiled[0].domain_text, "<compiled domain>")
         diff = first_difference(domain, back, "domain")

@@ -74,3 +74,14 @@ class UnsupportedFeature(Owl2PddlError):
         super().__init__(f"{target} cannot represent {feature}", where)
         self.feature = feature
         self.target = target
+
+
+class CheckFailed(Owl2PddlError):
+    """The consistency gate refused a KB: ``report`` holds the findings.
+    Not bad input in the usual sense: the CLI exits 1 and prints them."""
+
+    def __init__(self, report, where: Optional[str] = None):
+        count = sum(1 for f in report.findings if f.severity == "error")
+        super().__init__(f"the consistency gate found {count} error(s); "
+                         "fix them, or compile with --no-check", where)
+        self.report = report

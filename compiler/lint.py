@@ -79,9 +79,12 @@ def _validate(graph, kb_file: str, ids: Sequence[str]) -> Report:
 
 
 def _reason(graph, kb_file: str) -> Report:
+    """HermiT, with verdicts cached by content hash: an unchanged domain is
+    not reasoned over again."""
+    from .check.cache import Cache
     from .check.reason import reason
 
-    return reason(graph, kb_file=kb_file).report
+    return reason(graph, kb_file=kb_file, cache=Cache.default()).report
 
 
 def trial_compile(graph, kb_file: str, ids: Sequence[str]) -> Report:

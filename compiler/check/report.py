@@ -69,7 +69,9 @@ def format_text(report: Report) -> str:
     lines = []
     for f in sorted_findings(report.findings):
         related = f" (involves {', '.join(f.related)})" if f.related else ""
-        lines.append(f"{f.where()}: {f.severity}: [{f.check}/{f.code}] {_one_line(f.message)}{related}")
+        node = f" at {f.focus}" if f.breadcrumb and f.focus else ""
+        lines.append(f"{f.where()}: {f.severity}: [{f.check}/{f.code}] {_one_line(f.message)}"
+                     f"{node}{related}")
     errors = sum(f.severity == ERROR for f in report.findings)
     warnings = len(report.findings) - errors
     summary = f"{errors} error(s), {warnings} warning(s)"
