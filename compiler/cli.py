@@ -141,14 +141,14 @@ def _cmd_roundtrip(args: argparse.Namespace) -> int:
 def _cmd_lint(args: argparse.Namespace) -> int:
     from .errors import Owl2PddlError
     from .check.report import Finding, Report, format_report
-    from .kb.store import load_kb
+    from .kb.backend import open_kb
     from .lint import LintOptions, lint_graph
 
     options = LintOptions(reason=not args.no_reason)
     reports, unreadable = [], False
     for kb in args.kbs:
         try:
-            graph = load_kb(kb, max_bytes=args.max_input_bytes)
+            graph = open_kb(kb, max_bytes=args.max_input_bytes).read_all()
             reports.append(lint_graph(graph, kb, args.domain, options))
         except Owl2PddlError as exc:
             unreadable = True
@@ -197,8 +197,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("import", help="store a PDDL domain (and problems) in a KB file")
     p.add_argument("domain_file", metavar="DOMAIN.pddl")
     p.add_argument("problem_files", metavar="PROBLEM.pddl", nargs="*")
-    p.add_argument("--kb", required=True, metavar="KB.ttl",
-                   help="the KB file (created if missing; Turtle, RDF/XML or N-Triples)")
+    p.add_argument("--kb", required=True, metavar="KB",
+                   help="the KB file (created if missing; Turtle, RDF/XML or N-Triples), "
+                        "or a SPARQL query endpoint URL")
     p.add_argument("--as", dest="as_id", metavar="ID", help="KB id of the domain (default: its PDDL name)")
     p.add_argument("--description", metavar="TEXT", help="a plain-words description of the domain")
     p.add_argument("--replace", action="store_true", help="overwrite a domain already stored under ID")
@@ -209,7 +210,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_import)
 
     p = sub.add_parser("compile", help="write PDDL for a domain (and a problem) stored in a KB")
-    p.add_argument("--kb", metavar="KB.ttl", help="the KB file (default: the bundled robot domains)")
+    p.add_argument("--kb", metavar="KB",
+                   help="a KB file, or a SPARQL query endpoint URL (default: the bundled robot domains)")
     which = p.add_mutually_exclusive_group(required=True)
     which.add_argument("--domain", metavar="ID", help="KB id of the domain")
     which.add_argument("--instruction", metavar="TEXT",
@@ -224,7 +226,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("select", help="rank the KB's domains for a plain-words instruction")
     p.add_argument("instruction", metavar="INSTRUCTION", help="what the robot should do, in words")
-    p.add_argument("--kb", metavar="KB.ttl", help="the KB file (default: the bundled robot domains)")
+    p.add_argument("--kb", metavar="KB",
+                   help="a KB file, or a SPARQL query endpoint URL (default: the bundled robot domains)")
     _selection_options(p, top=True)
     p.add_argument("--json", action="store_true", help="print the ranking as JSON")
     p.set_defaults(run=_cmd_select)
