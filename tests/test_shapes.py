@@ -311,7 +311,7 @@ BREAKS = [
     Break("an atom shared by an imply and an and",
           lambda g: (g.add((n(f"{PICK}/pre"), V.hasOperand, n(f"{PICK}/pre/3/0"))),
                      g.add((n(f"{PICK}/pre/3/0"), V.hasPosition, Literal(7)))),
-          "SingleParentShape", "tiny:action/pick/pre/3/0", r"child .* of several nodes"),
+          "SingleParentShape", "tiny:action/pick/pre/3/0", r"^this condition is the child of several nodes"),
     Break("a type hierarchy with a cycle",
           lambda g: (_set(g, "tiny/type-declaration/0", V.parentType, n("tiny/type/table")),
                      _set(g, "tiny/type-declaration/1", V.parentType, n("tiny/type/block"))),

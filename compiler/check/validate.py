@@ -33,7 +33,7 @@ from rdflib import Graph, Literal, URIRef
 from rdflib.namespace import OWL, RDF, SH
 
 from .. import vocab as V
-from ..kb.iri import curie, domain_prefix, under
+from ..kb.iri import curie, domain_prefix
 from ..kb.kinds import IR_OF_KIND, keyword, label
 from .report import ERROR, WARNING, Finding, Report, sorted_findings
 
@@ -64,8 +64,9 @@ def validate(graph: Graph, *, kb_file: str = "", domains: Optional[list[str]] = 
     as undeclared."""
     import pyshacl  # heavy; only validation needs it
 
-    ids = sorted(domains) if domains is not None else _kb_ids(graph)
-    data = graph if domains is None else _owned_by(graph, ids)
+    stored = _kb_ids(graph)
+    ids = sorted(domains) if domains is not None else stored
+    data = graph if set(ids) >= set(stored) else _owned_by(graph, ids)
     with _deep_recursion():
         _, results, _ = pyshacl.validate(
             data, shacl_graph=shapes_graph(), advanced=True, inference="none",
@@ -93,13 +94,12 @@ def _kb_ids(graph: Graph) -> list[str]:
 
 
 def _owned_by(graph: Graph, ids: list[str]) -> Graph:
-    prefixes = [domain_prefix(i) for i in ids]
-
-    def owned(term) -> bool:
-        return isinstance(term, URIRef) and any(under(term, p) for p in prefixes)
-
+    """The triples whose subject or object lies below one of the domains
+    (``owl2pddl.kb.store``: what removing those domains would delete)."""
+    prefixes = tuple(domain_prefix(i) for i in ids)
     data = Graph()
-    data.addN((s, p, o, data) for s, p, o in graph if owned(s) or owned(o))
+    data.addN((s, p, o, data) for s, p, o in graph
+              if str(s).startswith(prefixes) or isinstance(o, URIRef) and str(o).startswith(prefixes))
     return data
 
 
