@@ -22,17 +22,16 @@ Where a finding comes from and what it says:
 from __future__ import annotations
 
 import re
-import sys
-from contextlib import contextmanager
 from dataclasses import replace
 from functools import lru_cache
 from importlib import resources
-from typing import Iterator, Optional
+from typing import Optional
 
 from rdflib import Graph, Literal, URIRef
 from rdflib.namespace import OWL, RDF, SH
 
 from .. import vocab as V
+from ..recursion import deep_recursion
 from ..kb.iri import curie, domain_prefix
 from ..kb.kinds import IR_OF_KIND, keyword, label
 from .report import ERROR, WARNING, Finding, Report, sorted_findings
@@ -67,7 +66,7 @@ def validate(graph: Graph, *, kb_file: str = "", domains: Optional[list[str]] = 
     stored = _kb_ids(graph)
     ids = sorted(domains) if domains is not None else stored
     data = graph if set(ids) >= set(stored) else _owned_by(graph, ids)
-    with _deep_recursion():
+    with deep_recursion(_RECURSION_LIMIT):
         _, results, _ = pyshacl.validate(
             data, shacl_graph=shapes_graph(), advanced=True, inference="none",
             inplace=True, allow_warnings=True)
@@ -76,16 +75,6 @@ def validate(graph: Graph, *, kb_file: str = "", domains: Optional[list[str]] = 
     findings = _merged(_findings(results, data, kb_file))
     return Report(tuple(sorted_findings(findings)),
                   checked=(f"SHACL shapes on {len(ids)} domain(s)",))
-
-
-@contextmanager
-def _deep_recursion() -> Iterator[None]:
-    old = sys.getrecursionlimit()
-    sys.setrecursionlimit(max(old, _RECURSION_LIMIT))
-    try:
-        yield
-    finally:
-        sys.setrecursionlimit(old)
 
 
 def _kb_ids(graph: Graph) -> list[str]:

@@ -10,14 +10,13 @@ object fluents as terms, ...) is a located error naming it.
 """
 from __future__ import annotations
 
-from contextlib import contextmanager
 from dataclasses import replace
 from types import MappingProxyType
-from typing import Iterator, Optional
-import sys
+from typing import Optional
 
 from .. import ir
 from ..errors import PddlError, SourceLocation
+from ..recursion import deep_recursion
 from .context import (
     NUMBER_RE, NameTable, Scope, check_name, describe, expect_arity, expect_list,
     is_keyword, lookup,
@@ -41,21 +40,8 @@ REQUIREMENTS = (
 _RECURSION_LIMIT = 20_000
 
 
-@contextmanager
-def _deep_recursion() -> Iterator[None]:
-    """Deeply nested formulas are legal PDDL.  CPython 3.11+ keeps pure
-    Python calls off the C stack, so a higher limit is safe for this
-    parser's own recursion; the old limit is restored afterwards."""
-    old = sys.getrecursionlimit()
-    sys.setrecursionlimit(max(old, _RECURSION_LIMIT))
-    try:
-        yield
-    finally:
-        sys.setrecursionlimit(old)
-
-
 def parse_domain(text: str, filename: str = "<domain>") -> ir.Domain:
-    with _deep_recursion():
+    with deep_recursion(_RECURSION_LIMIT):
         top = _define(read_sexps(text, filename), "domain", filename)
         return _DomainReader(Scope(filename)).read(top)
 
@@ -66,7 +52,7 @@ def parse_problem(text: str, filename: str = "<problem>",
     domain's declarations, so the domain is required."""
     if domain is None:
         raise TypeError("parse_problem needs the problem's domain (an ir.Domain)")
-    with _deep_recursion():
+    with deep_recursion(_RECURSION_LIMIT):
         top = _define(read_sexps(text, filename), "problem", filename)
         return _ProblemReader(filename, domain).read(top)
 
