@@ -7,6 +7,8 @@ Exit codes (also in the README):
        or the consistency gate refused to compile
     2  bad input: unreadable or invalid PDDL or KB, unknown id, bad usage
     3  internal error: a bug in owl2pddl (please report it with the traceback)
+    4  the pipeline spent its retry budget: every artefact is written and it
+       asks for the user's help (``problem``/``run``)
 
 Nothing heavy is imported at start-up: each command imports what it needs,
 so ``owl2pddl --help`` answers at once.
@@ -21,7 +23,10 @@ from typing import Optional, Sequence
 
 from .inputs import DEFAULT_MAX_BYTES
 
-EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_NEEDS_HELP = 0, 1, 2, 3, 4
+
+#: Modules under ``owl2pddl.commands`` that add the pipeline's commands.
+PIPELINE_COMMANDS: tuple[str, ...] = ()
 
 
 def _options(args: argparse.Namespace):
@@ -187,7 +192,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="owl2pddl",
         description="Keep PDDL planning domains in an OWL knowledge graph and compile them "
                     "losslessly to PDDL and Unified Planning.",
-        epilog="exit codes: 0 ok, 1 check failed, 2 bad input, 3 internal error")
+        epilog="exit codes: 0 ok, 1 check failed, 2 bad input, 3 internal error, "
+               "4 retry budget spent (the pipeline asks for help)")
     parser.add_argument("--version", action="version", version=f"owl2pddl {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log each stage and its time")
     parser.add_argument("--max-input-bytes", type=int, default=DEFAULT_MAX_BYTES, metavar="N",
@@ -245,6 +251,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("domain_file", metavar="DOMAIN.pddl")
     p.add_argument("problem_files", metavar="PROBLEM.pddl", nargs="*")
     p.set_defaults(run=_cmd_roundtrip)
+
+    import importlib
+
+    for name in PIPELINE_COMMANDS:
+        importlib.import_module(f"{__package__}.commands.{name}").register(sub)
     return parser
 
 
