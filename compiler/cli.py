@@ -25,8 +25,6 @@ from .inputs import DEFAULT_MAX_BYTES
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_NEEDS_HELP = 0, 1, 2, 3, 4
 
-#: Modules under ``owl2pddl.commands`` that add the pipeline's commands.
-PIPELINE_COMMANDS: tuple[str, ...] = ()
 
 
 def _options(args: argparse.Namespace):
@@ -252,10 +250,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("problem_files", metavar="PROBLEM.pddl", nargs="*")
     p.set_defaults(run=_cmd_roundtrip)
 
-    import importlib
+    from .commands import register_all
 
-    for name in PIPELINE_COMMANDS:
-        importlib.import_module(f"{__package__}.commands.{name}").register(sub)
+    register_all(sub)
     return parser
 
 
