@@ -62,6 +62,7 @@ class Config:
     check_gate: bool = True  # the consistency gate before compiling the domain
     threshold: Optional[float] = None
     executor: Optional[Executor] = None
+    graph: Any = field(default=None, compare=False)  # the KB already read, to skip reading it
     progress: Callable[[str], None] = field(default=lambda message: None, compare=False)
 
 
@@ -136,7 +137,7 @@ def generate_domain(state: RunState) -> bool:
     from .pddl.writer import write_domain
 
     cfg = state.config
-    graph = open_kb(cfg.kb).read_all()
+    graph = cfg.graph if cfg.graph is not None else open_kb(cfg.kb).read_all()
     kb_id = cfg.domain_id
     if kb_id is None:
         from .select import DEFAULT_THRESHOLD, select

@@ -30,6 +30,27 @@ def add_vlm_options(p: argparse.ArgumentParser) -> None:
                    help="record every prompt and reply, for --vlm replay --vlm-option path=FILE")
 
 
+def add_detector_options(p: argparse.ArgumentParser, default: str) -> None:
+    p.add_argument("--detector", metavar="NAME", choices=("none", "classical"), default=default,
+                   help="compare the problem's objects with what a detector sees: none or "
+                        f"classical (colour and shape segmentation; default: {default})")
+    p.add_argument("--detections", metavar="FILE.json",
+                   help="what a detector outside owl2pddl saw: a JSON list of "
+                        '{"class", "label", "position", "size", "score"} (overrides --detector)')
+
+
+def detector(args):
+    if getattr(args, "detections", None):
+        from ..perceive.listed import ListedDetector
+
+        return ListedDetector.from_file(args.detections)
+    if getattr(args, "detector", "none") == "classical":
+        from ..perceive.classical import ClassicalDetector
+
+        return ClassicalDetector()
+    return None
+
+
 def add_tree_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("-o", "--output", metavar="DIR", default="owl2pddl-out",
                    help="where every artefact goes (default: ./owl2pddl-out)")

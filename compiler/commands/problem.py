@@ -2,7 +2,7 @@
 (steps 1-3 of the tree, with recovery; no planning)."""
 from __future__ import annotations
 
-from ._common import add_kb_options, add_tree_options, add_vlm_options
+from ._common import add_detector_options, add_kb_options, add_tree_options, add_vlm_options
 
 
 def register(sub) -> None:
@@ -12,8 +12,7 @@ def register(sub) -> None:
     p.add_argument("--instruction", required=True, metavar="TEXT", help="what the robot should do")
     add_kb_options(p)
     add_vlm_options(p)
-    p.add_argument("--detector", metavar="NAME", choices=("none", "classical"), default="none",
-                   help="compare the problem's objects with a detector's (default: none)")
+    add_detector_options(p, default="none")
     p.add_argument("--plan", action="store_true",
                    help="also plan, and re-prompt when no plan is found")
     add_tree_options(p)
@@ -43,12 +42,9 @@ def _state(args, inputs, executor=None):
     from ..pipeline import Artefacts, Config, RunState
     from ._common import kb_location, progress, vlm_backend
 
-    detector = None
-    if getattr(args, "detector", "none") == "classical":
-        from ..perceive.classical import ClassicalDetector
+    from ._common import detector
 
-        detector = ClassicalDetector()
-    config = Config(kb_location(args), vlm_backend(args), domain_id=args.domain, detector=detector,
+    config = Config(kb_location(args), vlm_backend(args), domain_id=args.domain, detector=detector(args),
                     planner=getattr(args, "planner", None),
                     plan_timeout=getattr(args, "plan_timeout", 60.0), budget=args.budget,
                     template_dir=args.template_dir, check_gate=not args.no_check,

@@ -11,6 +11,10 @@ method.  It is made by a factory registered under the entry-point group
 A backend raises :class:`VlmError` (an ``Owl2PddlError``: one line, where
 and what) when the model cannot be asked, never a bare library exception;
 a reply that is wrong is not an error here: the problem checks judge it.
+
+Any backend can be wrapped by :func:`owl2pddl.vlm.recording.record`,
+which writes each call's prompt hash and reply to a JSON Lines file that
+the ``replay`` backend gives back, so a run can be re-run exactly.
 """
 from __future__ import annotations
 
