@@ -263,8 +263,11 @@ def execute(state: RunState) -> bool:
 
 def recover(state: RunState) -> bool:
     """Record the failed attempt and carry its reasons into the next prompt.
-    After an execution failure the scene has changed: perceive it again."""
+    After an execution failure the scene has changed: perceive it again.
+    Once the budget is spent there is no next attempt: the reasons stay."""
     state.history.append(_attempt_record(state))
+    if state.attempt >= state.config.budget:
+        return False
     state.previous_reasons = state.reasons
     state.previous_problem = state.check.text if state.check is not None else None
     new_frame = getattr(state.execution, "observation", None) if state.execution else None
@@ -279,8 +282,7 @@ def recover(state: RunState) -> bool:
 
 
 def _attempt_record(state: RunState) -> dict:
-    return {"attempt": state.attempt, "reasons": [r.to_dict() for r in state.reasons],
-            "asked": state.answered_prompt == state.prompt and state.reply is not None}
+    return {"attempt": state.attempt, "reasons": [r.to_dict() for r in state.reasons]}
 
 
 def summary(state: RunState, status: str) -> dict:

@@ -88,9 +88,6 @@ def run(state: RunState, stages=STAGES_PLAN, *, max_ticks: int = 1000) -> Outcom
         if tree.root.status != status.RUNNING:
             break
     done = tree.root.status == status.SUCCESS
-    if not done and state.reasons:
-        state.history.append({"attempt": state.attempt,
-                              "reasons": [r.to_dict() for r in state.reasons]})
     outcome = Outcome("done" if done else "needs-help", state)
     state.out.write_json("run.json", summary(state, outcome.status))
     return outcome
