@@ -144,3 +144,52 @@ def _leaf_class():
 
         _LEAF = Stage
     return _LEAF
+
+
+@dataclass(frozen=True)
+class ItemOutcome:
+    """What :func:`run_item` made: the last problem file the tree produced
+    (``None`` when none parsed), the domain it used, and why it stopped."""
+
+    status: str
+    problem_text: Optional[str]
+    domain_text: Optional[str]
+    reasons: tuple
+
+
+_GRAPHS: dict = {}
+
+
+def run_item(scene_dir, *, vlm: str, out_dir, vlm_options: Optional[dict] = None,
+             kb: Optional[str] = None, budget: int = 3, stages=STAGES_PLAN,
+             detector: str = "classical", domain_id: Optional[str] = None) -> ItemOutcome:
+    """The tree on one scene folder, without execution: what the evaluation
+    harness scores (``owl2pddl eval --vlm NAME``).  The KB is read once per
+    process; the consistency gate is left to ``owl2pddl lint``."""
+    from pathlib import Path
+
+    from .kb.backend import open_kb
+    from .kb.bundle import bundled_kb_path
+    from .pipeline import Artefacts, Config, inputs_from_scene
+    from .vlm.base import load_backend
+
+    kb = kb or str(bundled_kb_path())
+    if kb not in _GRAPHS:
+        _GRAPHS[kb] = open_kb(kb).read_all()
+    found = None
+    if detector == "classical":
+        from .perceive.classical import ClassicalDetector
+
+        found = ClassicalDetector()
+    config = Config(kb, load_backend(vlm, **(vlm_options or {})), domain_id=domain_id,
+                    detector=found, budget=budget, check_gate=False, graph=_GRAPHS[kb])
+    state = RunState(config, inputs_from_scene(scene_dir), Artefacts(Path(out_dir)))
+    outcome = run(state, stages)
+    text = state.check.text if state.check is not None else None
+    if text is None:  # the last attempt did not parse: the latest one that did
+        for n in range(state.attempt, 0, -1):
+            path = Path(out_dir) / f"attempt-{n:02d}" / "problem.pddl"
+            if path.is_file():
+                text = path.read_text(encoding="utf-8")
+                break
+    return ItemOutcome(outcome.status, text, state.domain_text, state.reasons)

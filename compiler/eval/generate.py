@@ -1,6 +1,6 @@
 """The one door from the evaluation to the pipeline (``eval --vlm NAME``).
 
-    suite item + backend name --owl2pddl.pipeline.run_item--> Prediction
+    suite item + backend name --owl2pddl.tree.run_item--> Prediction
 
 The contract asked of the pipeline, in one call::
 
@@ -41,13 +41,13 @@ def generate(item: SuiteItem, vlm: str, out_dir: Path, **options) -> Prediction:
 
 def _run_item():
     try:
-        from .. import pipeline
+        from .. import tree as pipeline
     except ImportError as exc:
         raise PipelineUnavailable(f"the pipeline cannot be imported ({exc}); score files "
                                   "made elsewhere with --predictions DIR", "eval --vlm") from None
     run_item = getattr(pipeline, "run_item", None)
     if run_item is None:
-        raise PipelineUnavailable("owl2pddl.pipeline has no run_item(scene_dir, vlm=, out_dir=) "
+        raise PipelineUnavailable("owl2pddl.tree has no run_item(scene_dir, vlm=, out_dir=) "
                                   "yet; score files made elsewhere with --predictions DIR",
                                   "eval --vlm")
     return run_item
