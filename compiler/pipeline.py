@@ -231,16 +231,18 @@ def check_problem(state: RunState) -> bool:
 def compute_plan(state: RunState) -> bool:
     """Step 4: plan, and accept the plan only once UP's validator has."""
     from .plan import format_ipc, plan_json, solve
+    from .planners import planner_hints
 
     cfg = state.config
     cfg.progress(f"planning with {cfg.planner or 'the default planner'}...")
     with timing("plan"):
         state.plan = solve(state.domain, state.check.problem, planner=cfg.planner,
-                           timeout=cfg.plan_timeout)
+                           timeout=cfg.plan_timeout, kb_hint=planner_hints(state.graph, state.kb_id))
     state.out.write_json(f"{state.attempt_dir}/plan.json", plan_json(state.plan))
     if not state.plan.ok:
         return state.fail(*state.plan.reasons)
-    state.out.write(f"{state.attempt_dir}/plan.txt", format_ipc(state.plan.steps, state.plan.cost))
+    state.out.write(f"{state.attempt_dir}/plan.txt", format_ipc(state.plan.steps, state.plan.cost,
+                                                                  state.plan.unit_cost))
     return True
 
 

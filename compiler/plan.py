@@ -15,8 +15,10 @@ deterministic document (no timings).
 """
 from __future__ import annotations
 
+import functools
 import logging
 import re
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import Optional, Sequence
@@ -31,6 +33,19 @@ __all__ = ["PlanResult", "PlanStep", "check_planner", "choose_planner", "format_
            "installed_planners", "plan_json", "read_ipc_plan", "solve", "validate"]
 
 log = logging.getLogger(__name__)
+
+#: UP's process-wide environment (one expression manager) is not safe to use
+#: from two threads at once: planning and validation take turns, so callers
+#: (eval --jobs N, the tree) may run everything else concurrently.
+_UP_LOCK = threading.RLock()
+
+
+def _one_at_a_time(fn):
+    @functools.wraps(fn)
+    def locked(*args, **kwargs):
+        with _UP_LOCK:
+            return fn(*args, **kwargs)
+    return locked
 
 
 @dataclass(frozen=True)
@@ -55,6 +70,7 @@ class PlanResult:
         return self.steps is not None and not self.reasons
 
 
+@_one_at_a_time
 def solve(domain: ir.Domain, problem: ir.Problem, *, planner: Optional[str] = None,
           timeout: float = 60.0, kb_hint: Sequence[str] = ()) -> PlanResult:
     """Plan ``problem`` with ``planner`` (default: ``choose_planner(domain,
@@ -198,6 +214,7 @@ def _cost(verdict, steps: tuple[PlanStep, ...]) -> tuple[float, bool]:
     return float(len(steps)), True
 
 
+@_one_at_a_time
 def validate(domain: ir.Domain, problem: ir.Problem,
              steps: Sequence[PlanStep]) -> tuple[Reason, ...]:
     """Why ``steps`` is not a plan for ``problem`` (empty when UP's validator

@@ -54,7 +54,8 @@ def _unknown_predicate(domain, problem) -> str:
 def _unreachable_goal(domain, problem) -> ir.Problem:
     """The problem with a goal the relaxed planning graph cannot reach (the
     first such atom over its objects, in a fixed order); where every atom is
-    relaxed-reachable, a cycle no plan can reach: (p a b) and (p b a)."""
+    relaxed-reachable, the true goal from an :init missing a fact it needs;
+    else a cycle no plan can reach: (p a b) and (p b a)."""
     by_type: dict = {}
     parents = {t.name: t.parent for t in domain.types}
     for o in problem.objects:
@@ -69,6 +70,10 @@ def _unreachable_goal(domain, problem) -> ir.Problem:
             candidate = dataclasses.replace(problem, goal=goal)
             if unreachable_goals(domain, candidate):
                 return candidate
+    for i in range(len(problem.init)):
+        candidate = dataclasses.replace(problem, init=problem.init[:i] + problem.init[i + 1:])
+        if unreachable_goals(domain, candidate):
+            return candidate
     for pred in domain.predicates:
         if len(pred.params) == 2 and pred.params[0].type == pred.params[1].type:
             a, b = by_type[pred.params[0].type][:2]

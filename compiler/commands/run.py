@@ -58,6 +58,6 @@ def run(args) -> int:
         from ..plan import format_ipc
 
         state.out.write("problem.pddl", state.check.text)
-        state.out.write("plan.txt", format_ipc(state.plan.steps, state.plan.cost))
-        print(format_ipc(state.plan.steps, state.plan.cost), end="")
+        state.out.write("plan.txt", format_ipc(state.plan.steps, state.plan.cost, state.plan.unit_cost))
+        print(format_ipc(state.plan.steps, state.plan.cost, state.plan.unit_cost), end="")
     return finish(args, outcome, tree.STAGES_RUN)

@@ -25,11 +25,6 @@ from .suite import SuiteItem
 #: Bump when a metric's definition changes: older result files are rescored.
 METRICS_VERSION = 1
 
-#: Planning goes through Unified Planning's process-wide environment, which
-#: is not safe to use from two threads at once: with ``--jobs N`` items run
-#: concurrently (model calls, parsing, metrics) but plan one at a time.
-_PLANNING = threading.Lock()
-
 #: The per-item metrics, in the table's column order.
 PAPER_METRICS = ("f1_objects", "f1_init", "f1_goal", "f_plan", "f_syn")
 OUR_METRICS = ("f_plan_gt", "equivalence", "f1_objects_aligned", "f1_init_aligned",
@@ -166,13 +161,14 @@ def _plan(domain, problem, truth_domain, truth_problem, truth, alignment,
     except ImportError as exc:
         raise Owl2PddlError(f"planning is not available ({exc}); score without it with "
                             "--no-plan", "eval") from None
-    with _PLANNING:  # an unknown planner name raises: a usage error, not a score
-        result = plan.solve(domain, problem, planner=options.planner, timeout=options.timeout)
-        replay = ()
-        if result.ok:
-            score, replay = metrics.f_plan_gt(result.steps, alignment, truth, truth_domain,
-                                              truth_problem)
-            values["f_plan_gt"] = float(score)
+    # plan.solve and plan.validate take turns (UP's environment is shared);
+    # an unknown planner name raises: a usage error, not a score.
+    result = plan.solve(domain, problem, planner=options.planner, timeout=options.timeout)
+    replay = ()
+    if result.ok:
+        score, replay = metrics.f_plan_gt(result.steps, alignment, truth, truth_domain,
+                                          truth_problem)
+        values["f_plan_gt"] = float(score)
     values["f_plan"] = float(metrics.f_plan(result))
     doc = {"planner": result.planner, "cost": result.cost, "seconds": round(result.seconds, 3),
            "steps": None if result.steps is None else
