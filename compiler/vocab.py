@@ -229,6 +229,7 @@ declaresType = O2P.declaresType
 parentType = O2P.parentType
 memberType = O2P.memberType
 definesType = O2P.definesType
+groundedBy = O2P.groundedBy  # a predicate's geometric relation (owl2pddl.kb.grounding)
 
 # ---------------------------------------------------------------------------
 # PDDL operators -> node classes

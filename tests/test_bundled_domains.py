@@ -154,7 +154,8 @@ def test_p02_is_larger_than_p01(folder):
 @folder_ids
 def test_meta_names_the_folder_and_describes_the_domain(folder):
     meta = json.loads((folder / "meta.json").read_text())
-    assert set(meta) == {"id", "description", "glosses"}
+    assert {"id", "description", "glosses"} <= set(meta) <= {"id", "description", "glosses",
+                                                              "grounding"}
     assert meta["id"] == folder.name
     desc = meta["description"].strip()
     sentences = [s for s in re.split(r"(?<=[.!?])\s+", desc) if s]

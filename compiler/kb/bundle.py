@@ -2,7 +2,8 @@
 wheel and used when no ``--kb`` is given.
 
 Sources live in ``ontologies/domains/<id>/`` (``domain.pddl``, problems
-``p*.pddl``, ``meta.json`` with the description and glosses); the KB built
+``p*.pddl``, ``meta.json`` with the description, glosses and the geometric
+grounding of predicates, see ``grounding``); the KB built
 from them is committed as ``ontologies/robots.ttl`` so that a user needs no
 build step.  ``python -m owl2pddl.kb.bundle`` rebuilds it; a test checks
 that the committed file is exactly what the sources give.
@@ -32,6 +33,7 @@ def domain_sources() -> Path:
 def build_bundled_kb(sources: Path | None = None) -> Graph:
     """Import every ``sources/<id>/`` folder, in id order, into a new KB."""
     from ..driver import read_pddl
+    from .grounding import grounding_triples
     from .store import import_into, new_kb
 
     sources = sources or domain_sources()
@@ -42,6 +44,8 @@ def build_bundled_kb(sources: Path | None = None) -> Graph:
         domain, parsed = read_pddl(str(folder / "domain.pddl"), [str(p) for p in problems])
         graph = import_into(graph, meta["id"], domain, parsed, description=meta["description"],
                             glosses=meta.get("glosses"))
+        graph.addN((*t, graph) for t in grounding_triples(graph, meta["id"],
+                                                          meta.get("grounding", {})))
     return graph
 
 
