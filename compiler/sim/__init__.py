@@ -16,5 +16,25 @@ evaluation harness (a suite is a folder of scene folders)::
     DIR/problem.pddl      the ground-truth problem, derived from the simulated
                           state through the KB's domain (canonical writer)
 
+scene.json also holds (format 1 extensions, written by ``owl2pddl scene``):
+``"name"`` (the problem's name, ``<domain>-<variant>-<seed>``); ``"body"`` on
+each object and fixture: its pybullet id, the value segmentation.npy holds
+for it; ``"bounds": [xmin, xmax, ymin, ymax]`` on table areas (fixtures of
+shape ``"region"``, which have no body); ``"table"``: {"size", "position",
+"body"}; ``"goal"``: {"kind", "slots"} (see ``owl2pddl.sim.instructions``
+for the kinds and what each means); ``"instruction"`` (as in
+instruction.txt).  Shapes are those of ``owl2pddl.sim.spec.SHAPES``; sizes
+are full extents in the body's own frame, positions the body's centre, in
+metres.  The world frame: the table top is z = 0, the camera stands at +x
+looking towards -x, and +y is the image's right ("left" and "right" in
+names and instructions are as seen in the image).
+
+Modules: ``spec`` (scene descriptions), ``catalogue`` (what each class
+looks like), ``world`` (the pybullet world), ``render`` (the camera),
+``relations`` (what rests on or lies in what), ``scene`` (the generator,
+with ``scene_blocks``, ``scene_hanoi``, ``scene_objects`` per domain),
+``instructions`` (wordings and their goals), ``truth`` (the checked
+ground-truth problem).
+
 Nothing in this package imports pybullet at module import time.
 """

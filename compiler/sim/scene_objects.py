@@ -1,0 +1,268 @@
+"""Object-arrangement scenes: fruit, vegetables, cutlery and dishes on a
+table with open containers (bowl, basket, box) and sometimes a shelf.
+
+Variants
+    plain  3-5 items of distinct classes on the table, 1-2 containers, maybe a shelf
+    LO     10-12 items of distinct classes, one container, a shelf
+    MO     5-8 items, one or two classes with 2-3 items each, 1-2 containers,
+           maybe a shelf
+    R      4-7 items of distinct classes, 2-3 containers, a shelf; 1-3 items
+           start inside a container or on the shelf
+
+The table top is split into three areas as seen in the image:
+``table-left`` (y < -0.14), ``table-centre`` and ``table-right``
+(y > 0.14); every scene declares all three, and an item on the table is
+``on`` the area that holds its centre (items are kept clear of the borders).
+A scene asked for more than 12 items has one container and no shelf (the
+items use the shelf's strip).  Items are named by class and numbered from left to right (``apple1``,
+``apple2``); containers ``bowl1``, ``basket1``, ``box1``; the shelf
+``shelf1``; the arm ``arm1``, holding nothing.
+"""
+from __future__ import annotations
+
+import math
+import random
+from typing import Mapping, Optional
+
+from . import catalogue
+from .instructions import NOUNS, Goal, place_phrase
+from .layout import SHELF_STRIP, WORKSPACE, LayoutFailed, place
+from .relations import in_region, inside, on_table, rests_on
+from .spec import Body, Draft, Footprint, SceneSpec, lying_quat, yaw_quat
+from .truth import atom, subtypes
+from .world import Pose
+
+DOMAIN = "object-arrangement"
+ARM = "arm1"
+COUNTS = {"plain": (3, 5), "LO": (10, 12), "MO": (5, 8), "R": (4, 7)}
+MIN_OBJECTS = 1
+MAX_OBJECTS = 16
+THIRD = (WORKSPACE[3] - WORKSPACE[2]) / 3
+AREAS = (("table-left", WORKSPACE[2], WORKSPACE[2] + THIRD),
+         ("table-centre", WORKSPACE[2] + THIRD, WORKSPACE[3] - THIRD),
+         ("table-right", WORKSPACE[3] - THIRD, WORKSPACE[3]))
+#: Items small enough to start inside a container or to share one.
+SMALL = ("apple", "tomato", "orange", "pear", "lemon", "cup", "fork", "spoon", "carrot")
+GROUPS = ("fruit", "vegetable", "cutlery", "dish")
+
+
+def draft(rng: random.Random, variant: str, count: Optional[int] = None) -> Draft:
+    n = count if count is not None else rng.randint(*COUNTS[variant])
+    classes = _classes(rng, variant, n)
+    crowded = n > 12  # then one container and no shelf: its strip holds items
+    if crowded or variant == "LO":
+        kinds = 1
+    else:
+        kinds = rng.randint(2, 3) if variant == "R" else rng.randint(1, 2)
+    containers = rng.sample(sorted(catalogue.CONTAINERS), kinds)
+    shelf = (variant in ("LO", "R") or rng.random() < 0.5) and not crowded
+    fixtures = [_area(name, y0, y1) for name, y0, y1 in AREAS]
+    taken = []
+    for cls in sorted(containers):
+        look = catalogue.CONTAINERS[cls]
+        foot = place(rng, (look.size[0] / 2, look.size[1] / 2), taken, margin=0.04, yaw=0.0)
+        taken.append(foot)
+        fixtures.append(Body(f"{cls}1", cls, "open-box", look.size,
+                             (foot.cx, foot.cy, look.size[2] / 2), colour=look.colour))
+    if shelf:
+        look = catalogue.SHELF
+        fixtures.append(Body("shelf1", "shelf", "shelf", look.size,
+                             (sum(SHELF_STRIP) / 2, 0.0, look.size[2] / 2), colour=look.colour))
+    hosts = _hosts(rng, variant, classes, fixtures)
+    # The largest first: they are the hardest to fit in once the table fills.
+    order = sorted(range(n), key=lambda i: -math.prod(_half(catalogue.ITEMS[classes[i]])))
+    back = WORKSPACE[0] if shelf else SHELF_STRIP[0] + 0.04
+    items = [_place_item(rng, classes[i], hosts[i], taken, fixtures, back) for i in order]
+    bodies, intended = _named(items)
+    intended.add(atom("handempty", ARM))
+    return Draft(SceneSpec(DOMAIN, variant, 0, tuple(bodies), tuple(fixtures)), frozenset(intended))
+
+
+def _area(name: str, y0: float, y1: float) -> Body:
+    x0, x1 = SHELF_STRIP[0], WORKSPACE[1]
+    return Body(name, "table-area", "region", (x1 - x0, y1 - y0, 0.0),
+                ((x0 + x1) / 2, (y0 + y1) / 2, 0.0), bounds=(x0, x1, y0, y1))
+
+
+def _classes(rng: random.Random, variant: str, n: int) -> list[str]:
+    kinds = sorted(catalogue.ITEMS)
+    if variant == "MO" and n >= 4:
+        repeated = rng.sample(kinds, 2 if n >= 6 else 1)
+        out = [c for c in repeated for _ in range(rng.randint(2, 3))][:n - 1]
+        rest = [k for k in kinds if k not in repeated]
+        out += rng.sample(rest, min(n - len(out), len(rest)))
+    else:
+        out = rng.sample(kinds, min(n, len(kinds)))
+    out += [rng.choice(kinds) for _ in range(n - len(out))]
+    rng.shuffle(out)
+    return out
+
+
+def _hosts(rng: random.Random, variant: str, classes: list[str], fixtures: list[Body]) -> list[str]:
+    """Where each item starts: an area name, a container or the shelf."""
+    hosts = [""] * len(classes)
+    if variant == "R":
+        holders = [f.name for f in fixtures if f.shape in ("open-box", "shelf")]
+        small = [i for i, c in enumerate(classes) if c in SMALL]
+        for i in rng.sample(small, min(len(small), rng.randint(1, 3))):
+            hosts[i] = rng.choice(holders)
+    return hosts
+
+
+def _place_item(rng, cls: str, host: str, taken: list, fixtures: list[Body], back: float):
+    """(class, host, predicate, footprint, floor height) of one item."""
+    look = catalogue.ITEMS[cls]
+    half = _half(look)
+    if host:
+        holder = next(f for f in fixtures if f.name == host)
+        (x0, x1, y0, y1), floor = _surface(holder)
+        others = [t for t in taken if not _covers(holder, t)]
+        foot = place(rng, half, others, area=(x0, x1, y0, y1), margin=0.02)
+        taken.append(foot)
+        return cls, host, "in" if holder.shape == "open-box" else "on", foot, floor
+    areas = list(AREAS)
+    rng.shuffle(areas)
+    for name, y0, y1 in areas:
+        try:
+            foot = place(rng, half, taken, area=(back, WORKSPACE[1], y0 + 0.01, y1 - 0.01),
+                         margin=0.025, tries=150)
+        except LayoutFailed:
+            continue
+        taken.append(foot)
+        return cls, name, "on", foot, 0.0
+    raise LayoutFailed(f"no room for a {cls}")
+
+
+def _covers(holder: Body, foot: Footprint) -> bool:
+    """``foot`` is the holder's own footprint (which items inside may overlap)."""
+    return abs(foot.cx - holder.position[0]) < 1e-9 and abs(foot.cy - holder.position[1]) < 1e-9
+
+
+def _surface(holder: Body) -> tuple[tuple[float, float, float, float], float]:
+    """The free rectangle on or in a holder, and the height of its floor."""
+    (cx, cy, cz), (sx, sy, sz) = holder.position, holder.size
+    inset = catalogue.WALL + 0.01 if holder.shape == "open-box" else 0.01
+    floor = cz - sz / 2 + catalogue.WALL if holder.shape == "open-box" else cz + sz / 2
+    # The camera looks over a container's front (+x) wall: keep items behind it.
+    front = 0.03 if holder.shape == "open-box" else 0.0
+    return ((cx - sx / 2 + inset, cx + sx / 2 - inset - front,
+             cy - sy / 2 + inset, cy + sy / 2 - inset), floor)
+
+
+def _half(look: catalogue.Look) -> tuple[float, float]:
+    sx, sy, sz = look.size
+    if look.lying:
+        return sz / 2, sx / 2
+    return sx / 2, sy / 2
+
+
+def _body(name: str, cls: str, foot: Footprint, floor: float) -> Body:
+    look = catalogue.ITEMS[cls]
+    if look.lying:
+        orientation, height = lying_quat(foot.yaw), look.size[0]
+    elif look.shape == "box":
+        orientation, height = yaw_quat(foot.yaw), look.size[2]
+    else:
+        orientation, height = yaw_quat(0.0), look.size[2]
+    return Body(name, cls, look.shape, look.size, (foot.cx, foot.cy, floor + height / 2 + 0.001),
+                orientation, look.colour, catalogue.ITEM_MASS)
+
+
+def _named(items) -> tuple[list[Body], set]:
+    """Bodies named class + number, left to right; the facts they mean."""
+    bodies, intended, numbers = [], set(), {}
+    for cls, host, predicate, foot, floor in sorted(items, key=lambda it: (it[3].cy, it[3].cx)):
+        numbers[cls] = numbers.get(cls, 0) + 1
+        name = f"{cls}{numbers[cls]}"
+        bodies.append(_body(name, cls, foot, floor))
+        intended.add(atom(predicate, name, host))
+    bodies.sort(key=lambda b: b.name)
+    return bodies, intended
+
+
+def standing_height(body: Body) -> float:
+    """How tall the body is as it lies or stands (its AABB's height)."""
+    x, y, _, _ = body.orientation
+    lying = body.shape in ("cylinder", "capsule") and abs(x) + abs(y) > 0.5
+    return body.size[0] if lying or body.shape == "sphere" else body.size[2]
+
+
+def facts(spec: SceneSpec, poses: Mapping[str, Pose]) -> Optional[frozenset]:
+    containers = [f for f in spec.fixtures if f.shape == "open-box"]
+    shelves = [f for f in spec.fixtures if f.shape == "shelf"]
+    areas = [f for f in spec.fixtures if f.shape == "region"]
+    out = {atom("handempty", ARM)}
+    for body in spec.objects:
+        pose = poses[body.name]
+        if abs((pose.hi[2] - pose.lo[2]) - standing_height(body)) > 0.006:
+            return None
+        where = [c.name for c in containers if inside(pose, poses[c.name], catalogue.WALL)]
+        where += [s.name for s in shelves if rests_on(pose, poses[s.name])]
+        if on_table(pose):
+            where += [a.name for a in areas if in_region(pose, a.bounds)]
+        if len(where) != 1:
+            return None
+        out.add(atom("in" if where[0] in {c.name for c in containers} else "on",
+                     body.name, where[0]))
+    return frozenset(out)
+
+
+def objects(spec: SceneSpec) -> list[tuple[str, str]]:
+    return ([(ARM, "arm")] + [(o.name, o.cls) for o in spec.objects]
+            + [(f.name, f.cls) for f in spec.fixtures])
+
+
+def goal(rng: random.Random, spec: SceneSpec, state: frozenset, domain) -> Goal:
+    kinds = {"plain": ["items-in", "items-on", "class-in"],
+             "LO": ["class-in", "class-on", "items-in"],
+             "MO": ["class-in", "class-in", "class-on"],
+             "R": ["class-in", "items-on", "class-on"]}[spec.variant]
+    order = [rng.choice(kinds)] + [k for k in ("class-in", "items-in", "items-on", "class-on")]
+    for kind in order:
+        made = _make(kind, rng, spec, state, domain)
+        if made is not None and not set(made.facts) <= state:
+            return made
+    raise ValueError(f"no goal fits the object-arrangement scene {spec.variant}/{spec.seed}")
+
+
+def _make(kind: str, rng: random.Random, spec: SceneSpec, state, domain) -> Optional[Goal]:
+    items = {o.name: o.cls for o in spec.objects}
+    classes = list(items.values())
+    containers = {f.name: f for f in spec.fixtures if f.shape == "open-box"}
+    places = [f for f in spec.fixtures if f.shape in ("shelf", "region")]
+    if kind.startswith("class"):
+        groups = [g for g in (*GROUPS, *sorted(set(classes)))
+                  if (g in GROUPS or classes.count(g) > 1)
+                  and 1 <= len(_members(items, subtypes(domain, g))) <= 4]
+        if not groups:
+            return None
+        group = rng.choice(groups)
+        members = _members(items, subtypes(domain, group))
+        singular, plural = NOUNS[group]
+        slots = (("singular", singular), ("plural", plural))
+    else:
+        unique = sorted(n for n, c in items.items() if classes.count(c) == 1)
+        if not unique:
+            return None
+        members = sorted(rng.sample(unique, min(len(unique), rng.choice((1, 2, 2, 3)))))
+        slots = (("items", tuple(f"the {NOUNS[items[m]][0]}" for m in members)),)
+    if kind.endswith("-in"):
+        target = containers[rng.choice(sorted(containers))]
+        if not _fits(members, items, target):
+            return None
+        return Goal(kind, slots + (("container", NOUNS[target.cls][0]),),
+                    tuple(atom("in", m, target.name) for m in members))
+    target = rng.choice(places)
+    return Goal(kind, slots + (("place", place_phrase(target.name, target.cls)),),
+                tuple(atom("on", m, target.name) for m in members))
+
+
+def _members(items: dict[str, str], classes: frozenset) -> list[str]:
+    return sorted(n for n, c in items.items() if c in classes)
+
+
+def _fits(members: list[str], items: dict[str, str], container: Body) -> bool:
+    """Room for the items on the container's floor (by area, with slack)."""
+    area = sum(4 * math.prod(_half(catalogue.ITEMS[items[m]])) for m in members)
+    inner = (container.size[0] - 2 * catalogue.WALL) * (container.size[1] - 2 * catalogue.WALL)
+    return area <= 0.5 * inner
