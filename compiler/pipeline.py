@@ -199,7 +199,7 @@ def generate_prompt(state: RunState) -> bool:
 def generate_problem(state: RunState) -> bool:
     """Step 3.1: ask the VLM.  Guarded by the Changed-Prompt decorator, so an
     unchanged prompt is not asked again."""
-    from .vlm.base import VlmRequest
+    from .vlm.base import VlmError, VlmRequest
 
     cfg = state.config
     cfg.progress(f"asking {cfg.vlm.name} for the problem file (attempt {state.attempt})...")
@@ -207,8 +207,14 @@ def generate_problem(state: RunState) -> bool:
         "domain": state.domain, "kb_id": state.kb_id, "instruction": state.inputs.instruction,
         "observation": state.inputs.observation, "scene_dir": state.inputs.scene_dir,
         "detector": cfg.detector, "graph": state.graph, "attempt": state.attempt})
-    with timing("vlm"):
-        state.reply = cfg.vlm.complete(request)
+    try:
+        with timing("vlm"):
+            state.reply = cfg.vlm.complete(request)
+    except VlmError as exc:  # no answer this time: a failed attempt, not a crash
+        state.reply, state.answered_prompt, state.check = None, None, None
+        return state.fail(Reason("extract", "no-answer",
+                                 f"{cfg.vlm.name} gave no answer: {exc.message}",
+                                 exc.where or "", {"backend": cfg.vlm.name}))
     state.answered_prompt = state.prompt
     state.out.write(f"{state.attempt_dir}/reply.txt", state.reply)
     return True

@@ -130,8 +130,10 @@ def finish(args, outcome, stages) -> int:
         return EXIT_OK
     for reason in state.reasons:
         print(f"owl2pddl: {reason}", file=sys.stderr)
+    latest = next((out / state.out.attempt(n) / "problem.pddl" for n in range(state.attempt, 0, -1)
+                   if (out / state.out.attempt(n) / "problem.pddl").is_file()), None)
+    fix = f"fix {latest} by hand" if latest else f"write {out}/problem.pddl by hand"
     print(f"owl2pddl: the retry budget ({state.config.budget}) is spent: every prompt, reply, "
-          f"problem file and reason is in {out}; please help: fix {out}/"
-          f"{state.attempt_dir}/problem.pddl by hand (or rerun with --interactive)",
-          file=sys.stderr)
+          f"problem file and reason is in {out}; please help: {fix} (or rerun with "
+          f"--interactive)", file=sys.stderr)
     return EXIT_NEEDS_HELP

@@ -20,7 +20,17 @@ def import_pybullet():
         with open(os.devnull, "wb") as null:
             os.dup2(null.fileno(), 1)
             import pybullet
+            _flush_c_stdout()  # the banner sits in C's buffer: flush it into /dev/null
     finally:
         os.dup2(saved, 1)
         os.close(saved)
     return pybullet
+
+
+def _flush_c_stdout() -> None:
+    try:
+        import ctypes
+
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):  # no C library to ask: the banner may show
+        pass
