@@ -102,6 +102,7 @@ class RunState:
     graph: Any = None
     domain: Any = None  # ir.Domain
     domain_text: Optional[str] = None
+    detector: Any = None  # the config's detector, told the domain's classes
     detections: Optional[tuple] = None
     detected: dict = field(default_factory=dict)
     attempt: int = 1
@@ -169,6 +170,9 @@ def perceive(state: RunState) -> bool:
     """Step 3.2's first half: what the detector sees, counted per class.
     With no detector or no frame there is nothing to compare against."""
     detector, observation = state.config.detector, state.inputs.observation
+    if detector is not None and hasattr(detector, "for_domain"):
+        detector = detector.for_domain(state.domain)
+    state.detector = detector
     if detector is None or observation is None:
         state.detections, state.detected = None, {}
         return True
@@ -206,7 +210,7 @@ def generate_problem(state: RunState) -> bool:
     request = VlmRequest(state.prompt, state.inputs.image, state.inputs.image_mime, context={
         "domain": state.domain, "kb_id": state.kb_id, "instruction": state.inputs.instruction,
         "observation": state.inputs.observation, "scene_dir": state.inputs.scene_dir,
-        "detector": cfg.detector, "graph": state.graph, "attempt": state.attempt})
+        "detector": state.detector, "graph": state.graph, "attempt": state.attempt})
     try:
         with timing("vlm"):
             state.reply = cfg.vlm.complete(request)

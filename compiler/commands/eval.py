@@ -32,6 +32,10 @@ def register(subparsers) -> None:
                         help="run the pipeline on each item with this VLM backend (e.g. offline)")
     p.add_argument("--vlm-option", metavar="KEY=VALUE", action="append", default=[],
                    help="an option for the VLM backend; repeatable")
+    p.add_argument("--select", action="store_true",
+                   help="with --vlm: let the pipeline select each item's domain from its "
+                        "instruction (default: give it the suite's domain, as the paper's "
+                        "Table 2 does)")
     p.add_argument("-o", "--output", required=True, metavar="OUT",
                    help="folder for per-item results and the tables (a rerun resumes in it)")
     p.add_argument("--jobs", type=_at_least_one, default=1, metavar="N",
@@ -71,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
             if not sep or not key:
                 raise Owl2PddlError(f"expected KEY=VALUE, not {text!r}", "--vlm-option")
             options[key] = value
-        source = PipelineSource(args.vlm, vlm_options=options)
+        source = PipelineSource(args.vlm, vlm_options=options, select=args.select)
     options = RunOptions(jobs=args.jobs, score=ScoreOptions(
         plan=not args.no_plan, planner=args.planner, timeout=args.timeout))
     with _progress(len(suite.items)) as progress:

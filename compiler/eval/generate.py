@@ -27,10 +27,14 @@ class PipelineUnavailable(Owl2PddlError):
     """The pipeline cannot be called (not installed, or not wired yet)."""
 
 
-def generate(item: SuiteItem, vlm: str, out_dir: Path, **options) -> Prediction:
-    """Run the pipeline on ``item`` with the VLM backend ``vlm``."""
+def generate(item: SuiteItem, vlm: str, out_dir: Path, *, select: bool = False,
+             **options) -> Prediction:
+    """Run the pipeline on ``item`` with the VLM backend ``vlm``; with
+    ``select`` it picks the domain from the instruction (step 1), else it is
+    given the item's domain."""
     run_item = _run_item()
-    outcome = run_item(item.dir, vlm=vlm, out_dir=out_dir, **options)
+    outcome = run_item(item.dir, vlm=vlm, out_dir=out_dir,
+                       domain_id=None if select else item.domain, **options)
     return Prediction(
         problem_text=getattr(outcome, "problem_text", None),
         domain_text=getattr(outcome, "domain_text", None),

@@ -79,6 +79,12 @@ class Detector(Protocol):
         """Every object seen in ``observation``, in a deterministic order."""
 
 
+# A detector may also define ``for_domain(domain) -> Detector``: the same
+# detector told the domain's vocabulary (its types), so that it looks for
+# those classes only.  The pipeline calls it, where it exists, once the
+# domain is known.
+
+
 def count_by_class(detections: Iterable[Detection]) -> dict[str, int]:
     """How many objects of each class were seen, sorted by class."""
     counts = Counter(d.cls for d in detections)

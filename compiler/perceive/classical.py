@@ -83,6 +83,11 @@ class ClassicalDetector:
         self.models = tuple(m for m in models if wanted is None or m.cls in wanted)
         self.options = options
 
+    def for_domain(self, domain) -> "ClassicalDetector":
+        """This detector told the domain's classes (its types): it then
+        looks only for those, which is what makes its counts exact."""
+        return ClassicalDetector([t.name.lower() for t in domain.types], MODELS, self.options)
+
     def detect(self, observation: Observation) -> tuple[Detection, ...]:
         if observation.depth is None or observation.camera is None:
             found = self._detect_2d(observation.rgb)
