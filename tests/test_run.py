@@ -26,7 +26,7 @@ def test_run_executes_the_plan_and_reaches_the_scene_goal(scene_dir, tmp_path, c
     captured = capsys.readouterr()
     assert rc == 0, captured.err
     assert captured.out.startswith("(") and captured.out.rstrip().splitlines()[-1].startswith("; cost")
-    assert "pybullet build time" not in captured.out
+    assert "pybullet build time" not in captured.out  # pybullet's banner goes to stderr
     execution = json.loads((tmp_path / "out" / "attempt-01" / "execution.json").read_text())
     assert execution["ok"] and execution["completed"] and execution["ground_truth_goal_reached"]
     run = json.loads((tmp_path / "out" / "run.json").read_text())

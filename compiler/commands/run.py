@@ -37,9 +37,6 @@ def run(args) -> int:
 
     executor = None
     if args.scene:
-        from ..sim.quiet import import_pybullet
-
-        import_pybullet()
         inputs = inputs_from_scene(args.scene, args.instruction)
         if not args.no_execute:
             from ..sim.executor import SceneExecutor

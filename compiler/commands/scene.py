@@ -61,10 +61,8 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from ..errors import Owl2PddlError
-    from ..sim.quiet import import_pybullet
     from ..sim.scene import generate, scene_name, write_scene
 
-    import_pybullet()
     domains = _expand(args.domain, DOMAIN_IDS, DOMAIN_IDS)
     variants = _expand(args.variant, VARIANT_IDS, ("plain",))
     if args.output is not None:

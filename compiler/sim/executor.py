@@ -59,9 +59,6 @@ class SceneExecutor:
     """Executes plans in the simulation of one scene folder."""
 
     def __init__(self, scene_dir: str | Path, gif: Optional[str] = None, on_phase=None):
-        from .quiet import import_pybullet
-
-        import_pybullet()
         self.scene_dir = Path(scene_dir)
         self.gif = gif
         self.on_phase = on_phase  # called at each motion phase: for fault injection
