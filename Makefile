@@ -1,6 +1,7 @@
 # The two commands of the README's quick start, and what they need.
-#   make demo   installs into .venv, stores the bundled blocksworld example
-#               in a KB and compiles it back to PDDL under out/
+#   make demo   installs into .venv, then runs the main job: a generated
+#               pybullet scene (image + instruction) -> domain -> prompt ->
+#               problem (offline backend) -> checks -> plan -> execution, in out/
 #   make test   installs into .venv and runs the test suite
 PYTHON ?= python3
 VENV   ?= .venv
@@ -23,13 +24,13 @@ $(STAMP): pyproject.toml
 	    echo "make install: note: pip fetched CUDA packages (a GPU build of torch)"
 	touch $(STAMP)
 
+DEMO_SCENE ?= --domain object-arrangement --variant plain --seed 7
+
 demo: install
-	$(BIN)/owl2pddl import examples/blocksworld/domain.pddl \
-	    examples/blocksworld/p01.pddl examples/blocksworld/p02.pddl \
-	    --kb out/kb.ttl --replace \
-	    --description "A robot arm stacks and unstacks blocks on a table."
-	$(BIN)/owl2pddl compile --kb out/kb.ttl --domain blocksworld --problem p01 -o out
-	cat out/domain.pddl out/problem.pddl
+	$(BIN)/owl2pddl scene $(DEMO_SCENE) -o out/scene
+	$(BIN)/owl2pddl run --scene out/scene -o out/run --gif out/run/execution.gif
+	@echo "make demo: the instruction was: $$(cat out/scene/instruction.txt)"
+	@echo "make demo: prompt, reply, problem, plan, execution.json and execution.gif are in out/run/"
 
 # pytest's exit code 5 means no test ran: a failure, never a pass.
 test: install
@@ -37,7 +38,7 @@ test: install
 	if [ $$rc -eq 5 ]; then echo "make test: no tests ran"; exit 1; fi; exit $$rc
 
 bench: install
-	$(BIN)/python benchmarks/bench_compiler.py
+	for script in benchmarks/bench_*.py; do $(BIN)/python $$script || exit 1; done
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis
