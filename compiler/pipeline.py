@@ -116,6 +116,9 @@ class RunState:
     previous_reasons: tuple[Reason, ...] = ()  # stated in the next prompt
     previous_problem: Optional[str] = None
     history: list = field(default_factory=list)
+    #: Seconds spent in each tree node, summed over attempts (for benchmarks
+    #: and -v; never written to the artefacts, which stay deterministic).
+    stage_seconds: dict = field(default_factory=dict)
 
     @property
     def attempt_dir(self) -> str:
@@ -138,6 +141,8 @@ def generate_domain(state: RunState) -> bool:
     from .pddl.writer import write_domain
 
     cfg = state.config
+    if cfg.graph is None:
+        cfg.progress(f"reading the knowledge base {cfg.kb}...")
     graph = cfg.graph if cfg.graph is not None else open_kb(cfg.kb).read_all()
     kb_id = cfg.domain_id
     if kb_id is None:

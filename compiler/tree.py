@@ -23,6 +23,7 @@ spent the tree fails and :func:`run` reports ``needs-help``.
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Callable, Optional
 
@@ -137,7 +138,12 @@ def _leaf_class():
                 self.fn, self.state, self.fails = fn, state, fails
 
             def update(self):
-                ok = self.fn(self.state)
+                start = time.perf_counter()
+                try:
+                    ok = self.fn(self.state)
+                finally:
+                    times = self.state.stage_seconds
+                    times[self.name] = times.get(self.name, 0.0) + time.perf_counter() - start
                 if not ok and self.state.reasons:
                     self.feedback_message = str(self.state.reasons[0])
                 return Status.FAILURE if (self.fails or not ok) else Status.SUCCESS
