@@ -51,8 +51,8 @@ def _glosses(path: Optional[str]):
 def _cmd_import(args: argparse.Namespace) -> int:
     from .driver import import_pddl
 
-    report = import_pddl(args.kb, args.domain_file, args.problem_files, kb_id=args.as_id,
-                         description=args.description, replace=args.replace,
+    report = import_pddl(_open_kb(args, args.kb), args.domain_file, args.problem_files,
+                         kb_id=args.as_id, description=args.description, replace=args.replace,
                          glosses=_glosses(args.glosses), options=_options(args))
     problems = f" with {len(report.problems)} problem(s)" if report.problems else ""
     print(f"imported {report.kb_id}{problems} into {args.kb} ({report.triples} triples)")
@@ -60,20 +60,20 @@ def _cmd_import(args: argparse.Namespace) -> int:
 
 
 def _cmd_compile(args: argparse.Namespace) -> int:
-    from .driver import compile_kb
+    from .driver import compile_kb, compile_loaded, load_kb
 
-    from .kb.bundle import bundled_kb_path
-
-    kb = args.kb or str(bundled_kb_path())
-    kb_id = args.domain
-    if args.instruction is not None:
-        selection, refusal = _select(args, kb, args.kb or "the bundled KB")
+    kb = _open_kb(args, args.kb or _bundled())
+    if args.instruction is None:
+        compiled = compile_kb(kb, args.domain, args.problem, _options(args))
+    else:
+        loaded = load_kb(kb, _options(args))  # read once: for selection, then compiling
+        selection, refusal = _select(args, loaded)
         if refusal:
             print(refusal, file=sys.stderr)
             return EXIT_CHECK_FAILED
         kb_id = selection.best.kb_id
         print(f"owl2pddl: selected {kb_id} ({selection.best.score:.3f})", file=sys.stderr)
-    compiled = compile_kb(kb, kb_id, args.problem, _options(args))
+        compiled = compile_loaded(loaded, kb_id, args.problem, _options(args))
     if args.output is None:
         sys.stdout.write(compiled.domain_text)
         if compiled.problem_text is not None:
@@ -88,13 +88,20 @@ def _cmd_compile(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _select(args: argparse.Namespace, kb: str, label: str):
-    """The selection for ``args.instruction`` over ``kb``, and the message
-    saying why nothing fits (``None`` when a domain does)."""
-    from .driver import select_domain
+def _bundled() -> str:
+    from .kb.bundle import bundled_kb_path
 
-    selection = select_domain(kb, args.instruction, top=args.top, threshold=args.threshold,
-                              options=_options(args))
+    return str(bundled_kb_path())
+
+
+def _select(args: argparse.Namespace, loaded):
+    """The selection for ``args.instruction`` over the KB ``loaded``
+    (``driver.LoadedKB``), and the message saying why nothing fits
+    (``None`` when a domain does)."""
+    from .driver import select_loaded
+
+    label = args.kb or "the bundled KB"
+    selection = select_loaded(loaded, args.instruction, top=args.top, threshold=args.threshold)
     if selection.fits:
         return selection, None
     if not selection.candidates:
@@ -106,9 +113,10 @@ def _select(args: argparse.Namespace, kb: str, label: str):
 
 
 def _cmd_select(args: argparse.Namespace) -> int:
-    from .kb.bundle import bundled_kb_path
+    from .driver import load_kb
 
-    selection, refusal = _select(args, args.kb or str(bundled_kb_path()), args.kb or "the bundled KB")
+    loaded = load_kb(_open_kb(args, args.kb or _bundled()), _options(args))
+    selection, refusal = _select(args, loaded)
     if args.json:
         import json
 
@@ -144,19 +152,19 @@ def _cmd_roundtrip(args: argparse.Namespace) -> int:
 def _cmd_lint(args: argparse.Namespace) -> int:
     from .errors import Owl2PddlError
     from .check.report import Finding, Report, format_report
-    from .kb.backend import open_kb
-    from .lint import LintOptions, lint_graph
+    from .lint import LintOptions, lint_kb
 
-    options = LintOptions(reason=not args.no_reason)
+    options = LintOptions(reason=not args.no_reason, cache=not args.no_cache)
     reports, unreadable = [], False
     for kb in args.kbs:
         try:
-            graph = open_kb(kb, max_bytes=args.max_input_bytes).read_all()
-            reports.append(lint_graph(graph, kb, args.domain, options))
+            reports.append(lint_kb(kb, args.domain, options, max_bytes=args.max_input_bytes,
+                                   update=args.kb_update, timeout=args.kb_timeout))
         except Owl2PddlError as exc:
             unreadable = True
+            where = exc.where if exc.where and exc.where != kb else ""  # file:line, or nothing more
             reports.append(Report((Finding(file=kb, check="load", code="unreadable",
-                                           message=exc.message, focus=exc.where or ""),), (kb,)))
+                                           message=exc.message, focus=where),), (kb,)))
     report = sum(reports[1:], reports[0])
     sys.stdout.write(format_report(report, args.format))
     if unreadable:
@@ -174,6 +182,34 @@ def _selection_options(p: argparse.ArgumentParser, *, top: bool) -> None:
                        help="how many domains to list, best first (default 3)")
     else:
         p.set_defaults(top=1)
+
+
+def _endpoint_options(p: argparse.ArgumentParser) -> None:
+    """--kb-update and --kb-timeout: how to reach a KB behind a SPARQL endpoint."""
+    p.add_argument("--kb-update", metavar="URL",
+                   help="the SPARQL update endpoint of the KB (default: derived from the query URL, "
+                        ".../query -> .../update, .../repositories/R -> .../repositories/R/statements)")
+    p.add_argument("--kb-timeout", type=_seconds, metavar="SECONDS",
+                   help="how long to wait for the SPARQL endpoint: to connect, and for each answer "
+                        "(default 10; a KB file ignores it)")
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, not {text!r}") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, not {text}")
+    return value
+
+
+def _open_kb(args: argparse.Namespace, location: str):
+    """The KB at ``location`` as the options say to reach it."""
+    from .kb.backend import open_kb
+
+    return open_kb(location, update=args.kb_update, timeout=args.kb_timeout,
+                   max_bytes=args.max_input_bytes)
 
 
 def _at_least_one(text: str) -> int:
@@ -204,6 +240,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--kb", required=True, metavar="KB",
                    help="the KB file (created if missing; Turtle, RDF/XML or N-Triples), "
                         "or a SPARQL query endpoint URL")
+    _endpoint_options(p)
     p.add_argument("--as", dest="as_id", metavar="ID", help="KB id of the domain (default: its PDDL name)")
     p.add_argument("--description", metavar="TEXT", help="a plain-words description of the domain")
     p.add_argument("--replace", action="store_true", help="overwrite a domain already stored under ID")
@@ -216,6 +253,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("compile", help="write PDDL for a domain (and a problem) stored in a KB")
     p.add_argument("--kb", metavar="KB",
                    help="a KB file, or a SPARQL query endpoint URL (default: the bundled robot domains)")
+    _endpoint_options(p)
     which = p.add_mutually_exclusive_group(required=True)
     which.add_argument("--domain", metavar="ID", help="KB id of the domain")
     which.add_argument("--instruction", metavar="TEXT",
@@ -232,17 +270,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("instruction", metavar="INSTRUCTION", help="what the robot should do, in words")
     p.add_argument("--kb", metavar="KB",
                    help="a KB file, or a SPARQL query endpoint URL (default: the bundled robot domains)")
+    _endpoint_options(p)
     _selection_options(p, top=True)
     p.add_argument("--json", action="store_true", help="print the ranking as JSON")
     p.set_defaults(run=_cmd_select)
 
     p = sub.add_parser("lint", help="check KBs: SHACL shapes, OWL DL reasoning, trial compile")
-    p.add_argument("kbs", metavar="KB", nargs="+")
+    p.add_argument("kbs", metavar="KB", nargs="+", help="KB files or SPARQL query endpoint URLs")
+    _endpoint_options(p)
     p.add_argument("--domain", metavar="ID", action="append",
                    help="check only this domain (and its problems); repeatable")
     p.add_argument("--format", choices=("text", "json", "github"), default="text",
                    help="text for people, json for tools, github for workflow annotations")
     p.add_argument("--no-reason", action="store_true", help="skip HermiT (no Java needed)")
+    p.add_argument("--no-cache", action="store_true",
+                   help="check everything afresh: neither read nor write the verdicts cached under "
+                        "$OWL2PDDL_CACHE_DIR")
     p.set_defaults(run=_cmd_lint)
 
     p = sub.add_parser("roundtrip", help="import into a temporary KB, compile back, compare")

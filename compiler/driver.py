@@ -97,31 +97,64 @@ def import_ir(kb_path: str, domain: ir.Domain, problems: Sequence[ir.Problem] = 
     return ImportReport(kb_id, tuple(p.name for p in problems), triples)
 
 
-def compile_kb(kb_path: str, kb_id: str, problem_name: Optional[str] = None,
-               options: Options = DEFAULTS) -> Compiled:
-    from .kb.backend import open_kb
+@dataclass(frozen=True)
+class LoadedKB:
+    """A KB read once, for every stage that asks it: its location (for
+    messages) and its graph."""
 
-    kb = open_kb(kb_path, max_bytes=options.max_input_bytes)
+    location: str
+    graph: object  # an rdflib Graph
+
+
+def compile_kb(kb_path, kb_id: str, problem_name: Optional[str] = None,
+               options: Options = DEFAULTS) -> Compiled:
+    """``kb_id`` (and ``problem_name``) of the KB at ``kb_path`` (a path, a
+    URL, or a KB that ``kb.backend.open_kb`` opened) as PDDL, after the
+    consistency gate unless ``options.check`` is off."""
+    kb = _open(kb_path, options)
     with timing("load kb"):
         graph = kb.read(kb_id)
+    return compile_loaded(LoadedKB(kb.location, graph), kb_id, problem_name, options)
+
+
+def compile_loaded(kb: LoadedKB, kb_id: str, problem_name: Optional[str] = None,
+                   options: Options = DEFAULTS) -> Compiled:
+    """``compile_kb`` over a KB already read."""
     if options.check:
-        check_kb(graph, str(kb_path), kb_id)
-    return compile_graph(graph, kb_id, problem_name)
+        check_kb(kb.graph, kb.location, kb_id)
+    return compile_graph(kb.graph, kb_id, problem_name)
 
 
-def select_domain(kb_path: str, instruction: str, *, top: int = 3,
+def load_kb(kb_path, options: Options = DEFAULTS) -> LoadedKB:
+    """Every triple of the KB at ``kb_path`` (as for ``compile_kb``): what
+    selection reads, and compiling the selected domain reads again from."""
+    kb = _open(kb_path, options)
+    with timing("load kb"):
+        return LoadedKB(kb.location, kb.read_all())
+
+
+def select_domain(kb_path, instruction: str, *, top: int = 3,
                   threshold: Optional[float] = None, options: Options = DEFAULTS):
     """Step 1: the KB's domains ranked for ``instruction``, as a
     ``select.Selection`` (``fits`` is false when none scores ``threshold``)."""
-    from .kb.backend import open_kb
+    return select_loaded(load_kb(kb_path, options), instruction, top=top, threshold=threshold)
+
+
+def select_loaded(kb: LoadedKB, instruction: str, *, top: int = 3,
+                  threshold: Optional[float] = None):
+    """``select_domain`` over a KB already read (``compile --instruction``
+    then compiles the selected domain from the same graph)."""
     from .select import DEFAULT_THRESHOLD, select
 
-    kb = open_kb(kb_path, max_bytes=options.max_input_bytes)
-    with timing("load kb"):
-        graph = kb.read_all()
     with timing("select domain"):
-        return select(graph, instruction, top=top,
+        return select(kb.graph, instruction, top=top,
                       threshold=DEFAULT_THRESHOLD if threshold is None else threshold)
+
+
+def _open(kb_path, options: Options):
+    from .kb.backend import open_kb
+
+    return open_kb(kb_path, max_bytes=options.max_input_bytes)
 
 
 def check_kb(graph, kb_file: str, kb_id: str) -> None:

@@ -180,3 +180,36 @@ def test_the_quick_start_demo_commands_work(capsys, tmp_path, monkeypatch):
         code, out, err = run(capsys, *argv)
         assert code == 0, err
     assert "(define (problem p01)" in (tmp_path / "out" / "problem.pddl").read_text()
+
+
+# --- compile --instruction ---------------------------------------------------
+
+
+def test_compile_by_instruction_reads_the_kb_once_and_compiles_the_selected_domain(capsys, tmp_path,
+                                                                                  monkeypatch):
+    from test_select import BagOfWords
+
+    from owl2pddl import select
+    from owl2pddl.kb import store
+
+    monkeypatch.setenv("OWL2PDDL_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(select, "load_encoder", lambda model=None: BagOfWords())
+    kb = tmp_path / "kb.ttl"
+    run(capsys, "import", EXAMPLE / "domain.pddl", EXAMPLE / "p01.pddl", "--kb", kb,
+        "--description", "A robot arm stacks and unstacks blocks on a table.")
+    loads = []
+    real = store.load_kb
+    monkeypatch.setattr(store, "load_kb", lambda *a, **k: loads.append(a) or real(*a, **k))
+    code, out, err = run(capsys, "compile", "--kb", kb, "--instruction", "stack the blocks on the table",
+                         "--threshold", "0", "--problem", "p01")
+    assert code == 0, err
+    assert err.startswith("owl2pddl: selected blocksworld (") and len(loads) == 1
+    code, alone, _ = run(capsys, "compile", "--kb", kb, "--domain", "blocksworld", "--problem", "p01")
+    assert code == 0 and out == alone
+
+
+def test_lint_of_a_missing_kb_file_is_unreadable_input(capsys, tmp_path):
+    code, out, _ = run(capsys, "lint", "--no-reason", tmp_path / "none.ttl")
+    assert code == 2
+    missing = tmp_path / "none.ttl"
+    assert out.splitlines()[0] == f"{missing}: error: [load/unreadable] no such knowledge base file"

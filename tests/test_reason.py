@@ -184,12 +184,19 @@ def test_the_kbs_to_break_are_sound(base):
     assert result.report.findings == () and result.consistent
 
 
+def broken_verdicts(tmp_path_factory) -> Cache:
+    """One cache of the broken KBs' verdicts for the session: ``test_lint``
+    lints the same KBs through the command line, and whichever of the two
+    runs first localises each inconsistency with HermiT."""
+    return Cache(tmp_path_factory.getbasetemp() / "broken-kb-verdicts")
+
+
 @needs_hermit
 @pytest.mark.parametrize("breaker, base, focus, words", BROKEN, ids=[b[0].__name__ for b in BROKEN])
-def test_each_broken_kb_gives_its_own_finding(breaker, base, focus, words):
+def test_each_broken_kb_gives_its_own_finding(breaker, base, focus, words, tmp_path_factory):
     graph = base()
     breaker(graph)
-    result = reason(graph, kb_file="kb.ttl")
+    result = reason(graph, kb_file="kb.ttl", cache=broken_verdicts(tmp_path_factory))
     (finding,) = result.report.findings
     assert (finding.check, finding.code, finding.file) == ("reason", "inconsistent", "kb.ttl")
     assert finding.focus == focus

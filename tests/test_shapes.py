@@ -424,3 +424,58 @@ def test_domains_limits_the_check_to_those_domains():
     report = validate(graph, domains=["tiny2"])
     assert [f.focus for f in report.findings] == ["tiny2:action/drop"]
     assert report.checked == ("SHACL shapes on 1 domain(s)",)
+
+
+# ---------------------------------------------------------------------------
+# Module by module, cached: what ``owl2pddl lint`` runs
+
+
+def _split(graph: Graph):
+    from owl2pddl.check.reason_modules import split_kb
+    from owl2pddl.kb.tbox import load_tbox
+
+    return split_kb(graph, load_tbox())
+
+
+def _without_file(report):
+    return sorted((f.code, f.focus, f.message, f.breadcrumb, f.related, f.domain) for f in report.findings)
+
+
+@pytest.mark.parametrize("case", BREAKS, ids=[b.name for b in BREAKS])
+def test_module_by_module_validation_finds_what_the_whole_graph_gives(case, tmp_path):
+    from owl2pddl.check.cache import Cache
+    from owl2pddl.check.validate import validate_split
+
+    graph = tiny_kb()
+    case.edit(graph)
+    whole = validate(graph, kb_file="kb.ttl")
+    split = _split(graph)
+    first = validate_split(graph, split, kb_file="kb.ttl", cache=Cache(tmp_path))
+    again = validate_split(graph, split, kb_file="kb.ttl", cache=Cache(tmp_path))
+    assert _without_file(first) == _without_file(whole) == _without_file(again)
+    assert {f.file for f in again.findings} == {"kb.ttl"}
+
+
+def test_a_cached_module_is_not_validated_again_and_an_edited_one_is(tmp_path, monkeypatch):
+    from owl2pddl.check.cache import Cache
+    from owl2pddl.check.reason_modules import kb_id_of
+    from owl2pddl.check.validate import validate_split
+
+    graph = tiny_kb()
+    split = _split(graph)
+    assert [m.domains for m in split.modules] == [("tiny",), ("tiny2",)]
+    assert validate_split(graph, split, cache=Cache(tmp_path)).ok
+    assert len(list((tmp_path / "shacl").glob("*.json"))) == 2
+    runs = []
+    real = pyshacl.validate
+
+    def counted(data, **kwargs):
+        runs.append(sorted({kb_id_of(s) for s in data.subjects() if kb_id_of(s)}))
+        return real(data, **kwargs)
+
+    monkeypatch.setattr(pyshacl, "validate", counted)
+    assert validate_split(graph, split, cache=Cache(tmp_path)).ok and runs == []
+    _set(graph, "tiny2/action/drop", V.pddlName, Literal("9x"))
+    report = validate_split(graph, _split(graph), cache=Cache(tmp_path))
+    assert runs == [["tiny2"]]  # tiny is unchanged: read back, not validated
+    assert [(f.code, f.focus) for f in report.findings] == [("IdentifierShape", "tiny2:action/drop")]

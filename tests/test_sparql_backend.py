@@ -404,3 +404,73 @@ def test_sparql_terms_escape_what_both_grammars_share():
     assert sparql_term(Literal(3)) == '"3"^^<http://www.w3.org/2001/XMLSchema#integer>'
     with pytest.raises(KBError, match="cannot be written in SPARQL"):
         sparql_term(URIRef("urn:x:a b"))
+
+
+# ---------------------------------------------------------------------------
+# The command line's --kb-update and --kb-timeout
+
+
+def test_the_cli_takes_the_update_endpoint_and_timeout_it_is_given(clean_endpoint, capsys, tmp_path,
+                                                                   monkeypatch):
+    monkeypatch.setenv("OWL2PDDL_CACHE_DIR", str(tmp_path / "cache"))
+    base = clean_endpoint.rsplit("/", 1)[0]
+    files = [str(EXAMPLE / "domain.pddl"), str(EXAMPLE / "p01.pddl")]
+    assert main(["import", *files, "--kb", clean_endpoint, "--kb-update", f"{base}/nowhere"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{base}/nowhere: error: the SPARQL endpoint refused the update: HTTP 404")
+    assert err.count("\n") == 1 and open_kb(clean_endpoint).domains() == []
+    assert main(["import", *files, "--kb", clean_endpoint, "--kb-update", f"{base}/update",
+                 "--kb-timeout", "5"]) == 0
+    capsys.readouterr()
+    assert main(["compile", "--kb", clean_endpoint, "--kb-timeout", "5", "--domain", "blocksworld",
+                 "--problem", "p01"]) == 0
+    domain, problems = blocks_pddl()
+    assert capsys.readouterr().out == write_domain(domain) + "\n" + write_problem(problems[0])
+    assert main(["lint", "--no-reason", "--kb-timeout", "5", clean_endpoint]) == 0
+    assert capsys.readouterr().out.startswith("0 error(s), 0 warning(s) in SHACL shapes on 1 domain(s)")
+    assert main(["compile", "--kb", str(tmp_path / "kb.ttl"), "--kb-update", f"{base}/update",
+                 "--domain", "blocksworld"]) == 2
+    assert "an update endpoint goes with a SPARQL endpoint, not a KB file" in capsys.readouterr().err
+
+
+COMMANDS = {  # each command that opens a KB, with the rest of its arguments
+    "import": lambda kb: ["import", str(EXAMPLE / "domain.pddl"), "--kb", kb],
+    "compile": lambda kb: ["compile", "--kb", kb, "--domain", "blocksworld"],
+    "select": lambda kb: ["select", "stack the blocks", "--kb", kb],
+    "lint": lambda kb: ["lint", kb],
+}
+
+
+def _one_line_error(capsys, command: str, argv: list) -> str:
+    code = main(argv)
+    out, err = capsys.readouterr()
+    assert code == 2
+    if command == "lint":  # lint reports on stdout, each KB on its own line
+        (line, summary) = out.splitlines()
+        assert summary.startswith("1 error(s)")
+        return line
+    assert out == "" and err.count("\n") == 1
+    return err.rstrip("\n")
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_an_endpoint_that_refuses_connections_is_one_line_and_exit_2(command, capsys):
+    url = f"http://127.0.0.1:{free_port()}/query"
+    line = _one_line_error(capsys, command, COMMANDS[command](url) + ["--kb-timeout", "5"])
+    assert line.startswith(f"{url}: error: ")
+    assert line.endswith("cannot query the SPARQL endpoint: connection refused (is the server running?)")
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_an_endpoint_that_never_answers_times_out_after_kb_timeout(command, silent_server, capsys):
+    line = _one_line_error(capsys, command, COMMANDS[command](silent_server) + ["--kb-timeout", "0.5"])
+    assert line.startswith(f"{silent_server}: error: ")
+    assert line.endswith("cannot query the SPARQL endpoint: no answer within 0.5 s (timed out)")
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "soon", "inf"])
+def test_kb_timeout_must_be_a_positive_number_of_seconds(value, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["compile", "--kb", "http://127.0.0.1:1/query", "--domain", "x", "--kb-timeout", value])
+    assert exit_.value.code == 2
+    assert "--kb-timeout" in capsys.readouterr().err

@@ -1,4 +1,4 @@
-"""Reasoner verdicts cached by the content they were reached on.
+"""Verdicts cached by the content they were reached on.
 
 A module's verdict (consistent or not, its unsatisfiable classes, the
 inferred types of its objects, the localised findings) depends only on the
@@ -8,7 +8,17 @@ blank nodes relabelled canonically: ``kb.turtle.sorted_ntriples``).  An
 unchanged domain is then never reasoned over again, and adding a domain to
 a KB of fifteen reasons over the new one only.
 
-One JSON file per verdict, ``DIR/<key>.json``, written atomically.  DIR is
+The other checks of ``owl2pddl lint`` are cached the same way, as
+``StoredFindings`` under a kind of their own: ``shacl`` (the SHACL findings
+on one module), ``compile`` (the trial compile of one module's domains) and
+``lint`` (the whole report on one KB file's bytes, so that linting an
+unchanged file parses nothing).  Their keys hold ``code_fingerprint()``
+too: the judging code, the shapes, the TBox and the versions of the
+libraries that judge, since the findings and their wording follow from
+all of them.
+
+One JSON file per verdict, ``DIR/<key>.json`` for HermiT's and
+``DIR/<kind>/<key>.json`` for the others, written atomically.  DIR is
 ``$OWL2PDDL_CACHE_DIR``, else ``$XDG_CACHE_HOME/owl2pddl/reason``, else
 ``~/.cache/owl2pddl/reason`` (``Cache.default``).  A file that cannot be
 read or decoded is a miss (and is rewritten); a cache that cannot be
@@ -22,6 +32,8 @@ import logging
 import os
 import re
 from dataclasses import asdict, dataclass, field
+from functools import lru_cache
+from importlib import metadata, resources
 from pathlib import Path
 from typing import Mapping, Optional
 
@@ -38,11 +50,62 @@ _KEY_RE = re.compile(r"[0-9a-f]{64}\Z")
 def content_key(*documents: bytes) -> str:
     """The cache key of a verdict on ``documents`` (length-prefixed, so
     moving bytes from one document to the next changes it)."""
-    digest = hashlib.sha256(f"owl2pddl reason v{CACHE_VERSION} hermit\n".encode())
+    return tagged_key(f"reason v{CACHE_VERSION} hermit", *documents)
+
+
+def tagged_key(tag: str, *documents: bytes) -> str:
+    """A SHA-256 key of ``documents`` for verdicts of the kind ``tag`` names
+    (with its version): keys of two kinds never meet."""
+    digest = hashlib.sha256(f"owl2pddl {tag}\n".encode())
     for document in documents:
         digest.update(f"{len(document)}\n".encode())
         digest.update(document)
     return digest.hexdigest()
+
+
+#: The libraries whose version a finding may follow (pySHACL's SPARQL
+#: engine is rdflib's).
+_JUDGES = ("rdflib", "pyshacl", "owlready2")
+#: The code that judges a KB: these subpackages whole, and the modules of
+#: the package's top level that they import (a test checks that linting
+#: loads no other module of owl2pddl than these and the CLI's).
+JUDGING_PACKAGES = ("check", "kb", "pddl")
+JUDGING_MODULES = ("__init__.py", "errors.py", "fsutil.py", "inputs.py", "ir.py", "lint.py",
+                   "recursion.py", "timing.py", "vocab.py")
+
+
+def fingerprint_files() -> list[tuple[str, object]]:
+    """(name, file) for every file ``code_fingerprint`` reads, by name."""
+    package = Path(__file__).resolve().parent.parent
+    files = [(name, package / name) for name in JUDGING_MODULES]
+    for sub in JUDGING_PACKAGES:
+        files += [(str(p.relative_to(package)), p) for p in (package / sub).rglob("*")
+                  if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".pyc"]
+    shapes = resources.files("owl2pddl.shapes")
+    files += [(f"shapes/{e.name}", e) for e in shapes.iterdir() if e.name.endswith(".ttl")]
+    files.append(("ontologies/planning.ttl", resources.files("owl2pddl.ontologies").joinpath("planning.ttl")))
+    return sorted(files, key=lambda item: item[0])
+
+
+@lru_cache(maxsize=1)
+def code_fingerprint() -> bytes:
+    """What a lint verdict depends on besides the KB: the judging code
+    (``fingerprint_files``: the source, the grammar, the shapes, the TBox)
+    and the versions of ``_JUDGES``.  Reading them takes a few
+    milliseconds; an edit, even to a message, then reads as a new key,
+    never as a stale verdict."""
+    digest = hashlib.sha256(b"owl2pddl code\n")
+    for name, path in fingerprint_files():
+        data = path.read_bytes()
+        digest.update(f"{name}\n{len(data)}\n".encode())
+        digest.update(data)
+    for judge in _JUDGES:
+        try:
+            version = metadata.version(judge)
+        except metadata.PackageNotFoundError:
+            version = "absent"
+        digest.update(f"{judge} {version}\n".encode())
+    return digest.hexdigest().encode()
 
 
 @dataclass(frozen=True)
@@ -108,6 +171,33 @@ def _finding(doc) -> Finding:
     return Finding(**fields)
 
 
+@dataclass(frozen=True)
+class StoredFindings:
+    """What a check other than HermiT found on some content: ``findings``
+    (with no file name, put back on reading) and ``checked`` (the report's
+    summary parts, for a whole lint)."""
+
+    findings: tuple[Finding, ...] = ()
+    checked: tuple[str, ...] = ()
+
+    def to_json(self, key: str, kind: str) -> bytes:
+        doc = {"version": CACHE_VERSION, "kind": kind, "key": key,
+               "findings": [asdict(f) for f in self.findings], "checked": list(self.checked)}
+        return (json.dumps(doc, indent=1, sort_keys=True) + "\n").encode("utf-8")
+
+    @classmethod
+    def from_json(cls, data: bytes, key: str, kind: str) -> "StoredFindings":
+        """The record in ``data``; ``ValueError`` unless it is a whole,
+        current record of ``kind`` stored under ``key``."""
+        try:
+            doc = json.loads(data.decode("utf-8"))
+            if doc["version"] != CACHE_VERSION or doc["key"] != key or doc["kind"] != kind:
+                raise ValueError("another version, key or kind")
+            return cls(tuple(_finding(f) for f in doc["findings"]), tuple(_texts(doc["checked"])))
+        except (KeyError, TypeError, AttributeError, UnicodeDecodeError, json.JSONDecodeError) as error:
+            raise ValueError(f"not a stored report: {error}") from None
+
+
 class Cache:
     """Verdicts under one directory, one JSON file per content key."""
 
@@ -124,26 +214,42 @@ class Cache:
         base = Path(xdg) if xdg and Path(xdg).is_absolute() else Path.home() / ".cache"
         return cls(base / "owl2pddl" / "reason")
 
-    def path(self, key: str) -> Path:
+    def path(self, key: str, kind: str = "") -> Path:
         if not _KEY_RE.match(key):
             raise ValueError(f"not a cache key: {key!r}")
-        return self.directory / f"{key}.json"
+        if kind and not _KIND_RE.match(kind):
+            raise ValueError(f"not a cache kind: {kind!r}")
+        return (self.directory / kind if kind else self.directory) / f"{key}.json"
 
     def get(self, key: str) -> Optional[ModuleVerdict]:
-        path = self.path(key)
+        return self._read(key, "", ModuleVerdict.from_json, key)
+
+    def put(self, key: str, verdict: ModuleVerdict) -> None:
+        self._write(self.path(key), verdict.to_json(key))
+
+    def get_findings(self, key: str, kind: str) -> Optional[StoredFindings]:
+        return self._read(key, kind, StoredFindings.from_json, key, kind)
+
+    def put_findings(self, key: str, kind: str, record: StoredFindings) -> None:
+        self._write(self.path(key, kind), record.to_json(key, kind))
+
+    def _read(self, key: str, kind: str, decode, *args):
+        path = self.path(key, kind)
         try:
             data = path.read_bytes()
         except OSError:
             return None
         try:
-            return ModuleVerdict.from_json(data, key)
+            return decode(data, *args)
         except ValueError as error:
             log.debug("ignoring the broken cache file %s (%s)", path, error)
             return None
 
-    def put(self, key: str, verdict: ModuleVerdict) -> None:
-        path = self.path(key)
+    def _write(self, path: Path, data: bytes) -> None:
         try:
-            atomic_write_bytes(path, verdict.to_json(key))
+            atomic_write_bytes(path, data)
         except OSError as error:
             log.debug("cannot write the cache file %s (%s)", path, error)
+
+
+_KIND_RE = re.compile(r"[a-z]+\Z")

@@ -31,21 +31,19 @@ import time
 from dataclasses import dataclass, replace
 from typing import Mapping, Optional
 
-from rdflib import BNode, Graph, URIRef
-from rdflib.plugins.serializers.nt import _nt_row
+from rdflib import Graph, URIRef
 
 from .. import vocab as V
 from ..errors import KBError
 from ..kb.index import as_index
 from ..kb.iri import check_kb_id, curie, domain_iri
 from ..kb.tbox import load_tbox, tbox_text
-from ..kb.turtle import sorted_ntriples
 from ..timing import log, timing
 from . import reason_hermit
 from .cache import Cache, ModuleVerdict, content_key
 from .reason_explain import Axioms, Explanation, explain, explain_unsatisfiable
 from .reason_localise import Conflict, localise
-from .reason_modules import Module, kb_id_of, partition, split_modules
+from .reason_modules import KbSplit, Module, kb_id_of, module_ntriples as _ntriples, partition, split_kb
 from .report import Finding, Report
 
 CHECK = "reason"
@@ -84,19 +82,22 @@ class ReasonResult:
 
 
 def reason(graph: Graph, *, kb_file: str = "", cache: Optional[Cache] = None,
-           options: ReasonOptions = ReasonOptions()) -> ReasonResult:
+           options: ReasonOptions = ReasonOptions(), split: Optional[KbSplit] = None) -> ReasonResult:
     """HermiT's findings on ``graph`` (a KB: any number of domains and
-    problems), reusing and filling ``cache`` if given."""
+    problems), reusing and filling ``cache`` if given.  ``split`` is
+    ``graph`` already cut into modules (``reason_modules.split_kb`` with the
+    TBox), when the caller has cut it for other checks too."""
     start = time.perf_counter()
-    tbox = load_tbox()
-    judge = _Judge(tbox, options)
-    modules = split_modules(graph, tbox)
+    tbox: Optional[Graph] = None
+    if split is None:
+        tbox = load_tbox()
+        split = split_kb(graph, tbox)
+    modules = split.modules
     tbox_source = tbox_text().encode("utf-8")
     verdicts: dict[str, ModuleVerdict] = {}
     pending = []
     with timing(f"reason: hash {len(modules)} module(s)"):
-        for module in modules:
-            document = module_ntriples(module)
+        for module, document in zip(modules, split.documents):
             key = content_key(tbox_source, document)
             found = cache.get(key) if cache is not None else None
             if found is None:
@@ -104,11 +105,13 @@ def reason(graph: Graph, *, kb_file: str = "", cache: Optional[Cache] = None,
             else:
                 verdicts[module.label] = found
     cached = len(verdicts)
+    judge = _Judge(tbox if tbox is not None else load_tbox(), options) if pending else None
     with timing(f"reason: HermiT over {len(pending)} module(s)"):
-        for (module, _, key), verdict in zip(pending, judge.batch([(m, d) for m, d, _ in pending])):
-            verdicts[module.label] = verdict
-            if cache is not None:
-                cache.put(key, verdict)
+        if judge is not None:
+            for (module, _, key), verdict in zip(pending, judge.batch([(m, d) for m, d, _ in pending])):
+                verdicts[module.label] = verdict
+                if cache is not None:
+                    cache.put(key, verdict)
     findings: list[Finding] = []
     types: dict[str, frozenset[str]] = {}
     for module in modules:
@@ -116,18 +119,15 @@ def reason(graph: Graph, *, kb_file: str = "", cache: Optional[Cache] = None,
         types.update(verdicts[module.label].inferred_types)
     unique = tuple(dict.fromkeys(findings))  # a shared class is judged in every module
     report = Report(unique, (f"HermiT over {len(modules)} module(s)",))
-    stats = ReasonTiming(time.perf_counter() - start, judge.hermit_s, judge.calls,
-                         judge.localise_s, len(modules), cached)
+    calls, hermit_s, localise_s = (judge.calls, judge.hermit_s, judge.localise_s) if judge else (0, 0.0, 0.0)
+    stats = ReasonTiming(time.perf_counter() - start, hermit_s, calls, localise_s, len(modules), cached)
     return ReasonResult(report, types, stats)
 
 
 def module_ntriples(module: Module) -> bytes:
     """``kb.turtle.sorted_ntriples`` of the module's triples (the same
     bytes), without building a graph when no blank node needs relabelling."""
-    if any(isinstance(s, BNode) or isinstance(o, BNode) for s, _, o in module.triples):
-        return sorted_ntriples(module.graph())
-    lines = sorted(_nt_row(triple).rstrip("\n") for triple in module.triples)
-    return ("\n".join(lines) + "\n").encode("utf-8")
+    return _ntriples(module.triples)
 
 
 class _Judge:

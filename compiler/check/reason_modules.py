@@ -21,11 +21,14 @@ per subject; localisation keeps the schema and searches over the groups.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable, Mapping
+from functools import cached_property
+from typing import Iterable, Mapping, Optional
 
 from rdflib import BNode, Graph, URIRef
+from rdflib.plugins.serializers.nt import _nt_row
 
 from .. import vocab as V
+from ..kb.turtle import sorted_ntriples
 
 OWL, RDF, RDFS = V.OWL, V.RDF, V.RDFS
 _VOCABULARY = (str(V.PLAN), str(V.O2P), str(OWL), str(RDF), str(RDFS), str(V.XSD))
@@ -66,29 +69,102 @@ class Module:
 
 def kb_id_of(term) -> str | None:
     """The id of the stored domain whose prefix holds ``term``, if any."""
-    if isinstance(term, URIRef) and term.startswith(V.KB_BASE):
-        return term[len(V.KB_BASE):].partition("/")[0] or None
+    # str's own startswith: rdflib's URIRef.startswith costs ten times more
+    if isinstance(term, URIRef) and str.startswith(term, _KB_BASE):
+        return str.partition(term[_KB_BASE_LEN:], "/")[0] or None
     return None
+
+
+_KB_BASE = str(V.KB_BASE)
+_KB_BASE_LEN = len(_KB_BASE)
 
 
 def split_modules(graph: Graph, tbox: Graph) -> list[Module]:
     """The modules of ``graph``, sorted by label.  Triples of ``tbox`` that
     ``graph`` repeats are dropped (the TBox is reasoned with anyway), and so
     is ``owl:imports``: owlready2 would try to fetch the import."""
+    return list(split_kb(graph, tbox).modules)
+
+
+@dataclass(frozen=True)
+class KbSplit:
+    """A KB cut into modules once, for every check that works per module.
+
+    ``modules`` are ``split_modules``'s.  ``aside`` holds the triples the
+    reasoner skips (TBox repeats and ``owl:imports``), which touch no
+    domain; SHACL validates them with every module, as it would in the
+    whole graph.  ``documents`` are the modules' canonical N-Triples, the
+    content that the cached verdicts of every check are keyed by."""
+
+    modules: tuple[Module, ...]
+    aside: tuple[tuple, ...] = ()
+
+    @cached_property
+    def documents(self) -> tuple[bytes, ...]:
+        return tuple(module_ntriples(m.triples) for m in self.modules)
+
+    @cached_property
+    def aside_document(self) -> bytes:
+        return module_ntriples(self.aside)
+
+    @cached_property
+    def _domain_module(self) -> dict[str, int]:
+        return {d: k for k, m in enumerate(self.modules) for d in m.domains}
+
+    @cached_property
+    def _node_modules(self) -> dict:
+        """Node -> the modules whose triples name it (built on demand: only
+        a finding on a foreign term or blank node asks)."""
+        found: dict = {}
+        for k, module in enumerate(self.modules):
+            for s, _, o in module.triples:
+                found.setdefault(s, set()).add(k)
+                found.setdefault(o, set()).add(k)
+        return found
+
+    def module_of(self, node) -> Optional[int]:
+        """The index of the one module that ``node`` belongs to: the one of
+        its domain, else the one whose triples alone name it; ``None`` for
+        a node of the vocabulary or of the shared triples, which every
+        module (or none) holds."""
+        kb_id = kb_id_of(node)
+        if kb_id is not None:
+            return self._domain_module.get(kb_id)
+        if not isinstance(node, (URIRef, BNode)) or _anchor(node) is None:
+            return None
+        holders = self._node_modules.get(node, set())
+        return next(iter(holders)) if len(holders) == 1 else None
+
+
+def split_kb(graph: Graph, tbox: Graph) -> KbSplit:
+    """``graph`` cut into modules (see the module doc), in one pass."""
     union = _UnionFind()
     owned: list[tuple[object, tuple]] = []
     shared: list[tuple] = []
+    aside: list[tuple] = []
+    memo: dict = {}  # term -> its anchor: a KB names few terms many times
+
+    def anchor(term, predicate: bool = False):
+        key = (term, predicate)
+        if key not in memo:
+            memo[key] = _anchor(term, predicate)
+        return memo[key]
+
     for triple in graph:
         s, p, o = triple
         if p == OWL.imports:
+            aside.append(triple)
             continue
-        anchors = [a for a in (_anchor(s), _anchor(o), _anchor(p, predicate=True)) if a]
+        anchors = [a for a in (anchor(s), anchor(o), anchor(p, predicate=True)) if a]
         if not anchors:
-            if triple not in tbox:
+            if triple in tbox:
+                aside.append(triple)
+            else:
                 shared.append(triple)
             continue
         if kb_id_of(s) is None and kb_id_of(o) is None and triple in tbox:
-            continue  # e.g. a TBox restriction's blank node, merged in with rdflib's +
+            aside.append(triple)  # e.g. a TBox restriction's blank node, merged in with rdflib's +
+            continue
         for other in anchors[1:]:
             union.join(anchors[0], other)
         owned.append((anchors[0], triple))
@@ -107,9 +183,21 @@ def split_modules(graph: Graph, tbox: Graph) -> list[Module]:
             shared.extend(triples)  # foreign terms that no domain uses
     if shared:
         if not modules:
-            return [Module((), tuple(shared))]
+            return KbSplit((Module((), tuple(shared)),), tuple(aside))
         modules = [Module(m.domains, m.triples + tuple(shared)) for m in modules]
-    return sorted(modules, key=lambda m: m.domains)
+    return KbSplit(tuple(sorted(modules, key=lambda m: m.domains)), tuple(aside))
+
+
+def module_ntriples(triples: Iterable[tuple]) -> bytes:
+    """``kb.turtle.sorted_ntriples`` of ``triples`` (the same bytes),
+    without building a graph when no blank node needs relabelling."""
+    triples = tuple(triples)
+    if any(isinstance(s, BNode) or isinstance(o, BNode) for s, _, o in triples):
+        graph = Graph()
+        graph.addN((s, p, o, graph) for s, p, o in triples)
+        return sorted_ntriples(graph)
+    lines = sorted(_nt_row(triple).rstrip("\n") for triple in triples)
+    return ("\n".join(lines) + "\n").encode("utf-8")
 
 
 def _anchor(term, predicate: bool = False):
@@ -119,7 +207,7 @@ def _anchor(term, predicate: bool = False):
         return ("domain", kb_id)
     if isinstance(term, BNode) and not predicate:
         return ("term", term)
-    if isinstance(term, URIRef) and not str(term).startswith(_VOCABULARY) and term != V.ONTOLOGY_IRI:
+    if isinstance(term, URIRef) and not str.startswith(term, _VOCABULARY) and term != V.ONTOLOGY_IRI:
         return ("term", term)
     return None
 

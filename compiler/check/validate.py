@@ -18,6 +18,14 @@ Where a finding comes from and what it says:
   and every IRI written as a CURIE;
 * ``breadcrumb`` leads from the domain down to the focus node, found by
   walking the part links (sections, declarations, tree links) upward.
+
+``validate_split`` checks a KB module by module (``reason_modules``: a
+domain with its problems, disconnected from the rest, so that a node's
+findings depend on its module alone) and caches each module's findings by
+its content (``cache``): an unchanged domain is not validated again.  The
+modules not in the cache are validated together, in one pySHACL run, and
+the findings shared out by their focus node.  Each SPARQL text of the
+shapes is parsed once per process (``_QueryOnce``).
 """
 from __future__ import annotations
 
@@ -34,6 +42,9 @@ from .. import vocab as V
 from ..recursion import deep_recursion
 from ..kb.iri import curie, domain_prefix
 from ..kb.kinds import IR_OF_KIND, keyword, label
+from ..timing import timing
+from .cache import Cache, StoredFindings, code_fingerprint, tagged_key
+from .reason_modules import KbSplit
 from .report import ERROR, WARNING, Finding, Report, sorted_findings
 
 SHAPES_NS = "https://w3id.org/owl2pddl/shapes#"
@@ -61,20 +72,114 @@ def validate(graph: Graph, *, kb_file: str = "", domains: Optional[list[str]] = 
     check to the triples of those domains and their problems (what the
     store says a domain owns); a reference into another domain then reads
     as undeclared."""
-    import pyshacl  # heavy; only validation needs it
-
     stored = _kb_ids(graph)
     ids = sorted(domains) if domains is not None else stored
     data = graph if set(ids) >= set(stored) else _owned_by(graph, ids)
+    findings = [f for _, f in _run_shapes(data, kb_file)]
+    return Report(tuple(sorted_findings(_merged(findings))),
+                  checked=(f"SHACL shapes on {len(ids)} domain(s)",))
+
+
+#: Bump when what a stored SHACL verdict holds changes.
+SHACL_CACHE_TAG = "shacl v1"
+
+
+def validate_split(graph: Graph, split: KbSplit, *, kb_file: str = "",
+                   cache: Optional[Cache] = None, domains: Optional[int] = None) -> Report:
+    """``validate(graph)``, module by module of ``split`` (``graph`` cut by
+    ``reason_modules.split_kb``), each module's findings read from and
+    written to ``cache``.  The same findings as ``validate(graph)``: a
+    module shares no node with another, only the vocabulary and the
+    shared triples, which go with every module.  ``domains`` is how many
+    domains the report says were checked (default: the modules' own)."""
+    modules = split.modules
+    keys = [tagged_key(SHACL_CACHE_TAG, code_fingerprint(), split.aside_document, document)
+            for document in split.documents]
+    found: dict[int, tuple[Finding, ...]] = {}
+    if cache is not None:
+        for k, key in enumerate(keys):
+            record = cache.get_findings(key, "shacl")
+            if record is not None:
+                found[k] = record.findings
+    pending = [k for k in range(len(modules)) if k not in found]
+    loose: list[Finding] = []
+    if pending:
+        with timing(f"SHACL over {len(pending)} of {len(modules)} module(s)"):
+            data = graph if len(pending) == len(modules) else _union(graph, split, pending)
+            results = _run_shapes(data, "")
+        mine: dict[int, list[Finding]] = {k: [] for k in pending}
+        for focus, finding in results:
+            k = split.module_of(focus)
+            if k in mine:
+                mine[k].append(finding)
+            else:
+                loose.append(finding)
+        for k in pending:
+            found[k] = tuple(sorted_findings(_merged(mine[k])))
+            if cache is not None and not loose:  # each finding has its module: the verdicts stand alone
+                cache.put_findings(keys[k], "shacl", StoredFindings(found[k]))
+    findings = [replace(f, file=kb_file) for k in range(len(modules)) for f in found[k]]
+    findings += [replace(f, file=kb_file) for f in _merged(loose)]
+    if domains is None:
+        domains = len({i for m in modules for i in m.domains})
+    return Report(tuple(sorted_findings(findings)), checked=(f"SHACL shapes on {domains} domain(s)",))
+
+
+def _union(graph: Graph, split: KbSplit, which: list[int]) -> Graph:
+    """The triples of the modules ``which`` and the triples set aside."""
+    data = Graph()
+    for prefix, namespace in graph.namespaces():
+        data.bind(prefix, namespace, override=True, replace=True)
+    for k in which:
+        data.addN((s, p, o, data) for s, p, o in split.modules[k].triples)
+    data.addN((s, p, o, data) for s, p, o in split.aside)
+    return data
+
+
+def _run_shapes(data: Graph, kb_file: str) -> list[tuple[object, Finding]]:
+    """pySHACL's results on ``data`` as (focus node, finding) pairs."""
+    import pyshacl  # heavy; only validation needs it
+
     with deep_recursion(_RECURSION_LIMIT):
         _, results, _ = pyshacl.validate(
-            data, shacl_graph=shapes_graph(), advanced=True, inference="none",
+            _QueryOnce.view(data), shacl_graph=shapes_graph(), advanced=True, inference="none",
             inplace=True, allow_warnings=True)
     if not isinstance(results, Graph):  # pySHACL reports a broken shape this way
         raise RuntimeError(f"the SHACL shapes are broken: {results}")
-    findings = _merged(_findings(results, data, kb_file))
-    return Report(tuple(sorted_findings(findings)),
-                  checked=(f"SHACL shapes on {len(ids)} domain(s)",))
+    return _findings(results, data, kb_file)
+
+
+class _QueryOnce(Graph):
+    """A view of a graph (its store and identifier: the same triples, no
+    copy) whose ``query`` parses and translates each SPARQL text once per
+    process.  pySHACL queries the data graph with the same texts (each
+    SPARQL target and constraint of the shapes) on every validation, and
+    rdflib's parser takes a quarter of a second for them each time: most
+    of what validating a small module costs."""
+
+    @classmethod
+    def view(cls, graph: Graph) -> Graph:
+        if type(graph) is not Graph:  # a Dataset or another view: as it is
+            return graph
+        return cls(store=graph.store, identifier=graph.identifier,
+                   namespace_manager=graph.namespace_manager)
+
+    def query(self, query_object, processor="sparql", result="sparql", initNs=None,  # noqa: N803
+              initBindings=None, use_store_provided=True, **kwargs):  # noqa: N803
+        if isinstance(query_object, str):
+            namespaces = initNs or dict(self.namespaces())
+            query_object = _translated(query_object, tuple(sorted(namespaces.items())))
+        return super().query(query_object, processor, result, initNs, initBindings,
+                             use_store_provided, **kwargs)
+
+
+@lru_cache(maxsize=256)
+def _translated(text: str, namespaces: tuple):
+    """The rdflib algebra of a SPARQL query (what ``prepareQuery`` makes)."""
+    from rdflib.plugins.sparql.algebra import translateQuery
+    from rdflib.plugins.sparql.parser import parseQuery
+
+    return translateQuery(parseQuery(text), initNs=dict(namespaces))
 
 
 def _kb_ids(graph: Graph) -> list[str]:
@@ -96,7 +201,7 @@ def _owned_by(graph: Graph, ids: list[str]) -> Graph:
 # Results -> findings
 
 
-def _findings(results: Graph, data: Graph, kb_file: str) -> list[Finding]:
+def _findings(results: Graph, data: Graph, kb_file: str) -> list[tuple[object, Finding]]:
     crumbs = _Breadcrumbs(data)
     shapes = shapes_graph()
     findings = []
@@ -104,14 +209,14 @@ def _findings(results: Graph, data: Graph, kb_file: str) -> list[Finding]:
         focus = results.value(result, SH.focusNode)
         value = results.value(result, SH.value)
         trail = crumbs.trail(focus)
-        findings.append(Finding(
+        findings.append((focus, Finding(
             file=kb_file, check="shacl",
             code=_code(shapes, results.value(result, SH.sourceShape)),
             message=_message(shapes, results, result, focus, value),
             focus=_show(focus), breadcrumb=trail,
             related=(curie(str(value)),) if isinstance(value, URIRef) and value != focus else (),
             severity=ERROR if results.value(result, SH.resultSeverity) == SH.Violation else WARNING,
-            domain=crumbs.kb_id(focus)))
+            domain=crumbs.kb_id(focus))))
     return findings
 
 

@@ -10,21 +10,24 @@ both), so a KB imported into either compiles to the same bytes.
 problems and the ids of all stored domains: the whole KB for a file, only
 that much for an endpoint.  Writes are all-or-nothing in both: an atomic
 file replace, or one update request.
+
+Opening a KB imports nothing heavy (rdflib comes with the first read), so
+``lint`` can answer an unchanged file from its cache without rdflib.
 """
 from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Mapping, Optional, Protocol, Sequence, Union
+from typing import TYPE_CHECKING, Mapping, Optional, Protocol, Sequence, Union
 
-from rdflib import Graph
-
-from .. import ir
 from ..errors import KBError, Owl2PddlError
-from ..inputs import DEFAULT_MAX_BYTES
+from ..inputs import DEFAULT_MAX_BYTES, read_limited
 from ..timing import timing
-from . import store
-from .extract import list_domains, list_problems
+
+if TYPE_CHECKING:  # rdflib is imported where a KB is read: opening one is cheap
+    from rdflib import Graph
+
+    from .. import ir
 
 Location = Union[str, "os.PathLike[str]"]
 
@@ -34,14 +37,14 @@ class KnowledgeBase(Protocol):
 
     location: str  # as the user named it, for messages
 
-    def read(self, kb_id: str) -> Graph:
+    def read(self, kb_id: str) -> "Graph":
         """A graph in which ``extract`` and the gate find domain ``kb_id``
         and its problems as in the whole KB, and the ``o2p:kbId`` of every
         stored domain: the whole KB for a file, only that much for an
         endpoint (``sparql.read_query``).  A KB file that does not exist
         is an error here."""
 
-    def read_all(self) -> Graph:
+    def read_all(self) -> "Graph":
         """Every triple of the KB (an empty graph for a file not yet made)."""
 
     def domains(self) -> list[str]:
@@ -50,7 +53,7 @@ class KnowledgeBase(Protocol):
     def problems(self, kb_id: str) -> list[str]:
         """The problem names of ``kb_id``, in stored order."""
 
-    def import_domain(self, kb_id: str, domain: ir.Domain, problems: Sequence[ir.Problem] = (),
+    def import_domain(self, kb_id: str, domain: "ir.Domain", problems: Sequence["ir.Problem"] = (),
                       description: Optional[str] = None, replace: bool = False,
                       glosses: Optional[Mapping] = None) -> int:
         """Store ``domain`` and ``problems`` (and ``glosses``) under ``kb_id``
@@ -75,7 +78,13 @@ def open_kb(location: Location, *, update: Optional[str] = None,
     from the query URL, ``sparql.update_url_for``) and ``timeout`` the
     seconds to wait for it (default ``sparql.DEFAULT_TIMEOUT``; a file
     ignores it).  ``max_bytes`` bounds what is read: a file, or an
-    endpoint's answer."""
+    endpoint's answer.  A KB opened already (a ``FileKB`` or ``SparqlKB``,
+    with its own options) is returned as it is, so that the CLI can open
+    one with the user's options and hand it to the driver."""
+    if not isinstance(location, (str, os.PathLike)) and hasattr(location, "read_all"):
+        if update is not None or timeout is not None:
+            raise ValueError("the update endpoint and timeout of an opened KB are its own")
+        return location
     if timeout is not None and not timeout > 0:
         raise KBError(f"the KB timeout must be a positive number of seconds, not {timeout}")
     if is_endpoint(location):
@@ -99,23 +108,36 @@ class FileKB:
         self.location = str(path)
         self.max_bytes = max_bytes
 
-    def read(self, kb_id: str) -> Graph:
-        if not self.path.is_file():
-            raise Owl2PddlError("no such knowledge base file", self.location)
+    def data(self) -> bytes:
+        """The file's bytes as they are now (what a cached verdict on the
+        whole file is keyed by); the file must exist."""
+        self._must_exist()
+        return read_limited(self.path, self.max_bytes)
+
+    def read(self, kb_id: str) -> "Graph":
+        self._must_exist()
         return self.read_all()
 
-    def read_all(self) -> Graph:
+    def read_all(self) -> "Graph":
+        from . import store
+
         return store.load_kb(self.path, max_bytes=self.max_bytes)
 
     def domains(self) -> list[str]:
+        from .extract import list_domains
+
         return list_domains(self.read_all())
 
     def problems(self, kb_id: str) -> list[str]:
+        from .extract import list_problems
+
         return list_problems(self.read_all(), kb_id)
 
-    def import_domain(self, kb_id: str, domain: ir.Domain, problems: Sequence[ir.Problem] = (),
+    def import_domain(self, kb_id: str, domain: "ir.Domain", problems: Sequence["ir.Problem"] = (),
                       description: Optional[str] = None, replace: bool = False,
                       glosses: Optional[Mapping] = None) -> int:
+        from . import store
+
         with timing("load kb"):
             graph = self.read_all()
         with timing("populate"):
@@ -126,4 +148,10 @@ class FileKB:
         return len(graph)
 
     def remove_domain(self, kb_id: str) -> None:
+        from . import store
+
         store.save_kb(store.remove_domain(self.read_all(), kb_id), self.path)
+
+    def _must_exist(self) -> None:
+        if not self.path.is_file():
+            raise Owl2PddlError("no such knowledge base file", self.location)
