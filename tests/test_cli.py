@@ -162,24 +162,32 @@ def test_help_is_fast_and_imports_nothing_heavy():
 
 
 def _demo_commands() -> list[list[str]]:
-    """The owl2pddl commands of ``make demo``, joined across line breaks."""
+    """The owl2pddl commands of ``make demo``, joined across line breaks,
+    with the Makefile's ``$(DEMO_SCENE)`` filled in."""
     text = (REPO / "Makefile").read_text().replace("\\\n", " ")
-    block = text.split("\ndemo:", 1)[1].split("\n\n", 1)[0]
+    scene = re.search(r"^DEMO_SCENE \?= (.*)$", text, re.M).group(1)
+    block = text.split("\ndemo:", 1)[1].split("\n\n", 1)[0].replace("$(DEMO_SCENE)", scene)
     return [shlex.split(line.strip())[1:] for line in block.splitlines()
             if line.strip().startswith("$(BIN)/owl2pddl")]
 
 
+@pytest.mark.slow
 def test_the_quick_start_demo_commands_work(capsys, tmp_path, monkeypatch):
+    """make demo: a scene, then the main job on it, executed to its goal."""
+    import json
+
     readme = (REPO / "README.md").read_text()
     assert "make demo" in readme and "make test" in readme
     commands = _demo_commands()
-    assert [c[0] for c in commands] == ["import", "compile"]
+    assert [c[0] for c in commands] == ["scene", "run"]
     monkeypatch.chdir(tmp_path)
-    (tmp_path / "examples").symlink_to(REPO / "examples")
     for argv in commands:
         code, out, err = run(capsys, *argv)
         assert code == 0, err
-    assert "(define (problem p01)" in (tmp_path / "out" / "problem.pddl").read_text()
+    assert json.loads((tmp_path / "out" / "run" / "run.json").read_text())["status"] == "done"
+    execution = json.loads((tmp_path / "out" / "run" / "attempt-01" / "execution.json").read_text())
+    assert execution["ok"] and execution["ground_truth_goal_reached"]
+    assert (tmp_path / "out" / "run" / "execution.gif").read_bytes()[:6] == b"GIF89a"
 
 
 # --- compile --instruction ---------------------------------------------------
