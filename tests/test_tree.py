@@ -211,3 +211,30 @@ def test_hostile_replies_give_reasons_never_a_crash(tmp_path, kind):
     assert outcome.status == "needs-help"
     reasons = json.loads((tmp_path / "out" / "attempt-01" / "reasons.json").read_text())
     assert reasons and all(r["stage"] in ("extract", "parse", "check", "detect") for r in reasons)
+
+
+def test_interactive_lets_the_user_fix_the_problem_file_and_go_on(tmp_path, capsys, monkeypatch):
+    """--interactive: the budget spent, the user edits problem.pddl, presses
+    Enter, and the run goes on to a plan with exit code 0."""
+    from PIL import Image
+
+    domain, truth = _truth("blocksworld")
+    Image.new("RGB", (8, 8)).save(tmp_path / "scene.png")
+    (tmp_path / "replies.json").write_text(json.dumps({"replies": ["no idea"]}))
+    out = tmp_path / "out"
+    asked = []
+
+    def user(prompt):
+        asked.append(prompt)
+        (out / "problem.pddl").write_text(write_problem(truth))
+        return ""
+
+    monkeypatch.setattr("builtins.input", user)
+    rc = main(["problem", "--image", str(tmp_path / "scene.png"), "--instruction", "stack",
+               "--domain", "blocksworld", "--no-check", "--vlm", "replay", "--plan",
+               "--vlm-option", f"path={tmp_path / 'replies.json'}", "--budget", "1",
+               "--interactive", "-o", str(out), "--quiet"])
+    assert rc == 0 and len(asked) == 1 and "Edit" in asked[0]
+    run = json.loads((out / "run.json").read_text())
+    assert run["status"] == "done-by-user" and run["history"][-1]["by"] == "user"
+    assert (out / "attempt-01" / "plan.txt").is_file()

@@ -123,7 +123,10 @@ def finish(args, outcome, stages) -> int:
             if answer.strip().lower() in ("q", "quit"):
                 break
             if retry_with_problem(state, target.read_text(encoding="utf-8"), stages):
+                from ..pipeline import summary
+
                 outcome = type(outcome)("done", state)
+                state.out.write_json("run.json", summary(state, "done-by-user"))
                 break
     if outcome.ok:
         say(f"done in {state.attempt} attempt(s); artefacts in {out}")
