@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import functools
 import logging
+import os
 import re
 import threading
 import time
@@ -120,6 +121,7 @@ def _run_planner(name: str, up_problem, timeout: float):
     log.debug("planning with %s (timeout %.1f s)", name, timeout)
     try:
         with environment().factory.OneshotPlanner(name=name) as engine:
+            _private_translation(engine)
             answer = engine.solve(up_problem, timeout=timeout)
     except (UPException, OSError) as exc:  # OSError: the planner's program would not run
         return Reason("plan", "planner-error", f"The planner {name} failed: {exc}.",
@@ -146,6 +148,30 @@ def _run_planner(name: str, up_problem, timeout: float):
                   f"The planner {name} stopped with {status.name.lower()}"
                   f"{': ' + messages if messages else ''}.",
                   details={"planner": name, "status": status.name})
+
+
+def _private_translation(engine) -> None:
+    """Make a Fast Downward engine keep its translated task beside its plan.
+
+    Fast Downward's driver writes the translated task to ``output.sas`` in
+    the *working directory* and reads it back for the search; UP starts it
+    there, giving only the PDDL and plan files a private temporary folder.
+    Two runs at once in one folder (two processes planning side by side)
+    then search each other's task, and the plan comes back naming objects
+    of the other problem (UP: "The name spoon1 does not correspond to any
+    item") or no plan at all.  The driver's ``--sas-file`` puts the task in
+    the run's own folder, removed with it.  Engines other than Fast
+    Downward's have no such command and are left alone."""
+    base = getattr(engine, "_base_cmd", None)
+    if base is None or not type(engine).__module__.startswith("up_fast_downward"):
+        return
+
+    def command(plan_filename: str) -> list[str]:
+        cmd = list(base(plan_filename))
+        sas = os.path.join(os.path.dirname(os.path.abspath(plan_filename)), "output.sas")
+        return [*cmd[:2], "--sas-file", sas, *cmd[2:]]  # after the interpreter and the driver
+
+    engine._base_cmd = command
 
 
 def _unreachable(domain: ir.Domain, problem: ir.Problem) -> tuple[Reason, ...]:

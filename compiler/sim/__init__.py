@@ -32,7 +32,8 @@ names and instructions are as seen in the image).
 Modules: ``spec`` (scene descriptions), ``catalogue`` (what each class
 looks like), ``world`` (the pybullet world), ``render`` (the camera),
 ``relations`` (what rests on or lies in what), ``scene`` (the generator,
-with ``scene_blocks``, ``scene_hanoi``, ``scene_objects`` per domain),
+with ``scene_blocks``, ``scene_hanoi``, ``scene_objects`` per domain,
+``layout`` and ``clearance``: where things go, and the room the hand needs),
 ``instructions`` (wordings and their goals), ``truth`` (the checked
 ground-truth problem).
 

@@ -75,7 +75,7 @@ def disk_radius(rank: int) -> float:
 # --- object-arrangement ----------------------------------------------------
 
 #: Items, by PDDL type.  Long items lie on their side; containers are open
-#: boxes; the shelf is a board on legs at the back of the table.
+#: boxes; the shelf is a board on legs standing on the table.
 ITEMS: dict[str, Look] = {
     "apple": Look("sphere", (0.072, 0.072, 0.072), "red"),
     "tomato": Look("sphere", (0.05, 0.05, 0.05), "red"),
@@ -102,6 +102,7 @@ CONTAINERS: dict[str, Look] = {
 #: Floor and wall thickness of an open box.
 WALL = 0.01
 
-#: The shelf: depth (x), width (y), height of its top; a board on four legs.
-SHELF = Look("shelf", (0.18, 0.7, 0.13), "silver")
+#: The shelf: depth (x), width (y), height of its top; a board on four legs,
+#: short enough to stand wholly within the arm's reach among the items.
+SHELF = Look("shelf", (0.18, 0.4, 0.13), "silver")
 SHELF_BOARD = 0.015

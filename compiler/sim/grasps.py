@@ -13,7 +13,8 @@ The hand points straight down; only its yaw and where it closes vary.
   for the hand is closed on across its centre at several yaws.  One too
   wide is pinched on a chord near its rim: the inner edge of each finger
   pad meets the rim where the chord is as long as the hand opens, on the
-  side facing the arm first, then turned either way.
+  side facing the arm first, then turned either way, all round the rim
+  (a neighbour may leave only the far side free).
 
 Each is also offered 1 and 2 cm higher while the fingertips still reach 1
 cm down the object's side: the palm then clears a low wall beside it.
@@ -96,7 +97,7 @@ def _round(x, y, z, radius, top, toward) -> Union[tuple[Grasp, ...], Motion]:
     offset = math.sqrt(radius ** 2 - (chord / 2) ** 2) + PAD
     facing = math.atan2(toward[1] - y, toward[0] - x)
     out = []
-    for turn in (0, 30, -30, 60, -60, 90, -90):
+    for turn in (0, 30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180):
         a = facing + math.radians(turn)
         ux, uy = math.cos(a), math.sin(a)
         # The fingers close along (-uy, ux), across the offset direction.

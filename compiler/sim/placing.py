@@ -22,6 +22,9 @@ from dataclasses import dataclass
 from typing import Iterable, Iterator, Sequence
 
 Rect = tuple[float, float, float, float]  # xmin, xmax, ymin, ymax
+#: How far inside a table area's bounds an object is set down (m): a round
+#: one that rolls a little on release still has its centre in the area.
+REGION_INSET = 0.02
 Box = tuple[tuple[float, float, float], tuple[float, float, float]]  # AABB lo, hi
 
 

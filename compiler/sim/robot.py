@@ -57,6 +57,22 @@ FINGER_OPEN = 0.04      # m per finger: a 8 cm opening between the finger joints
 TIP_BELOW_TCP = 0.012   # m: the fingertips reach this far below the TCP
 PALM_ABOVE_TCP = 0.035  # m: the palm's underside is this far above the TCP
 MAX_GRASP_WIDTH = 0.072  # m: the widest object the open hand can close on
+RELEASE_OPENING = 0.006  # m per finger the hand opens to let go of an object
+#: The hand's yaw minus the arm's azimuth at which the wrist (joint 7) is
+#: mid-range, the hand pointing down (see ``Panda.hand_yaw``).
+WRIST_NEUTRAL = math.pi / 4
+#: The hand's collision boxes with the hand pointing down (measured from the
+#: URDF): the hand is 21 cm long along the direction the fingers close in and
+#: 7 cm wide across it; each finger's outer face is 3 cm beyond its inner
+#: one, and each finger is 3 cm wide across; the wrist (link 7) spans some
+#: 19 cm, from 10 cm above the TCP.  What a layout must keep clear (see
+#: ``owl2pddl.sim.clearance``).
+HAND_HALF_LENGTH = 0.107
+HAND_HALF_WIDTH = 0.036
+FINGER_DEPTH = 0.03
+FINGER_HALF_WIDTH = 0.015
+WRIST_ABOVE_TCP = 0.1
+WRIST_HALF = 0.095
 
 
 @dataclass(frozen=True)
@@ -120,6 +136,7 @@ class Panda:
         self._grip = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))  # the object in the TCP frame
         self._solved: list = []  # (target, yaw, joints) of recent good IK solutions
         self._base_yaw = base_yaw
+        self._base_xy = (float(base_position[0]), float(base_position[1]))
         urdf = f"{pybullet_data.getDataPath()}/franka_panda/panda.urdf"
         orn = p.getQuaternionFromEuler((0.0, 0.0, base_yaw))
         self.body = p.loadURDF(urdf, tuple(base_position), orn, useFixedBase=True,
@@ -203,11 +220,16 @@ class Panda:
         return OK
 
     def release(self) -> Motion:
-        """Remove the grasp constraint and open the hand."""
+        """Remove the grasp constraint and open each finger ``RELEASE_OPENING``
+        wider than it holds the object: enough to let go, and no wider, so
+        the fingers do not push a neighbour set down beside it (the hand
+        opens as it needs at the next approach)."""
         if self._constraint is not None:
             self._p.removeConstraint(self._constraint, physicsClientId=self.client)
+        now = [s[0] for s in self._p.getJointStates(self.body, FINGER_JOINTS,
+                                                     physicsClientId=self.client)]
         self._constraint, self.held, self._hang = None, None, 0.0
-        self._set_fingers(FINGER_OPEN)
+        self._set_fingers(min(FINGER_OPEN, max(now) + RELEASE_OPENING))
         self._run(self.options.gripper_steps)
         return OK
 
@@ -227,10 +249,12 @@ class Panda:
                                            physicsClientId=self.client)
 
     def check_pose(self, target: Sequence[float], yaw: float, obstacles: Sequence[int],
-                   margin: float = 0.001, grasped: Optional[int] = None) -> str:
+                   margin: float = 0.001, grasped: Optional[int] = None,
+                   finger_margin: Optional[float] = None) -> str:
         """``""`` when the hand can be at ``target`` with ``yaw`` and the arm
         (and the object it holds, carried along) stays ``margin`` away from
-        every body in ``obstacles``, and only the fingers come near
+        every body in ``obstacles`` (the fingers ``finger_margin``, default
+        ``margin``: room to open them there), and only the fingers come near
         ``grasped`` (the object about to be grasped); else ``"unreachable"``
         or ``"collision"``.  Nothing moves: the arm and the held object are
         put back exactly as they were."""
@@ -255,7 +279,10 @@ class Panda:
                 p.resetBasePositionAndOrientation(self.held, pos, orn, physicsClientId=c)
                 movers.append((self.held, -1))
             skip = {self.body, self.held}
-            touching = any(p.getClosestPoints(body, o, margin, linkIndexA=link, physicsClientId=c)
+            fingers = margin if finger_margin is None else finger_margin
+            touching = any(p.getClosestPoints(
+                               body, o, fingers if body == self.body and link in FINGER_JOINTS
+                               else margin, linkIndexA=link, physicsClientId=c)
                            for body, link in movers for o in obstacles if o not in skip)
             if grasped is not None and not touching:
                 touching = any(p.getClosestPoints(self.body, grasped, margin, linkIndexA=link,
@@ -297,13 +324,24 @@ class Panda:
         (x, y, _), _ = self.tcp()
         return self._move((x, y, z), self.yaw())
 
-    def hand_yaw(self, yaw: float) -> float:
+    def hand_yaw(self, yaw: float, at: Optional[Sequence[float]] = None) -> float:
         """Of ``yaw`` and ``yaw`` + pi (the same grip: the hand is symmetric
-        under a half turn), the one nearer the base's heading, which keeps
-        the wrist joint away from its limits."""
-        base = self._base_yaw
+        under a half turn), the one that keeps the wrist joint (joint 7)
+        nearest the middle of its range for a hand at ``at`` (x, y).
+
+        With the hand pointing down, joint 7 sits at about pi/4 minus the
+        hand's yaw measured from the arm's azimuth (the direction from the
+        base to ``at``; without ``at``, the base's heading), so the yaw
+        ``WRIST_NEUTRAL`` from the azimuth leaves it a quarter turn and more
+        either way.  Measured from the heading instead, a target well to one
+        side could ask for a yaw past the joint's limit."""
+        if at is None:
+            aim = self._base_yaw
+        else:
+            aim = math.atan2(at[1] - self._base_xy[1], at[0] - self._base_xy[0])
         wrap = lambda a: (a + math.pi) % (2 * math.pi) - math.pi  # noqa: E731
-        return min((wrap(yaw), wrap(yaw + math.pi)), key=lambda y: (abs(wrap(y - base)), y))
+        return min((wrap(yaw), wrap(yaw + math.pi)),
+                   key=lambda y: (abs(wrap(y - aim - WRIST_NEUTRAL)), y))
 
     def reachable(self, target: Sequence[float], yaw: float) -> bool:
         return self._solve(target, yaw)[1] <= self.options.reach_tolerance

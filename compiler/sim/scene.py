@@ -2,9 +2,11 @@
 
     seed --random.Random--> draft (bodies + the facts they mean)
          --build_world + settle--> settled poses --relations--> facts
-         (a draft whose settled facts differ from its intent, or whose
-          objects the camera cannot see well, is drawn again)
+         (a draft whose settled facts differ from its intent, whose
+          objects the camera cannot see well, or, where the builder says
+          so, that the arm could not work in as settled, is drawn again)
          --render--> frame;  facts --goal + wording--> instruction
+         (a scene that admits no goal the arm can carry out is drawn again)
          --truth--> problem.pddl, checked against the KB's domain
 
 Randomness comes only from one ``random.Random(seed)``, drawn in a fixed
@@ -30,7 +32,7 @@ from ..errors import Owl2PddlError
 from ..perceive.base import CameraModel
 from . import catalogue, scene_blocks, scene_hanoi, scene_objects
 from .instructions import Goal, word
-from .layout import LayoutFailed
+from .layout import LayoutFailed, NoGoal
 from .spec import SceneSpec
 from .truth import build_problem, kb_domain, problem_text
 
@@ -98,14 +100,20 @@ def generate(domain: str, variant: str, seed: int, objects: Optional[int] = None
                 continue
             settled = world.settled_spec()
             ids = tuple(sorted(world.bodies.items()))
+        if not getattr(builder, "workable", lambda _: True)(settled):
+            continue
         name = scene_name(domain, variant, seed)
-        goal = builder.goal(rng, settled, state, pddl_domain)
+        try:
+            goal = builder.goal(rng, settled, state, pddl_domain)
+        except NoGoal:
+            continue
         instruction = word(goal, rng)
         problem = build_problem(name, pddl_domain, builder.objects(settled), state, goal.facts)
         return Scene(name, settled, ids, problem_text(problem, pddl_domain), goal, instruction,
                      frame, camera, attempts=attempt)
-    raise SceneError(f"no stable scene with every object in view after {MAX_ATTEMPTS} layouts "
-                     f"(try fewer objects or another seed)", scene_name(domain, variant, seed))
+    raise SceneError(f"no stable scene with every object in view and a goal the arm can carry "
+                     f"out after {MAX_ATTEMPTS} layouts (try fewer objects or another seed)",
+                     scene_name(domain, variant, seed))
 
 
 def _builder(domain: str, variant: str, objects: Optional[int]):

@@ -20,7 +20,7 @@ from typing import Mapping, Optional
 
 from . import catalogue
 from .instructions import Goal
-from .layout import place
+from .layout import NoGoal, place
 from .relations import level, on_table, support
 from .spec import Body, Draft, SceneSpec, yaw_quat
 from .truth import atom
@@ -136,7 +136,7 @@ def goal(rng: random.Random, spec: SceneSpec, state: frozenset, domain) -> Goal:
         made = _make(kind, rng, named, colour, state)
         if made is not None and not set(made.facts) <= state:
             return made
-    raise ValueError(f"no goal fits the blocksworld scene {spec.variant}/{spec.seed}")
+    raise NoGoal(f"no goal fits the blocksworld scene {spec.variant}/{spec.seed}")
 
 
 def _make(kind: str, rng: random.Random, named: list[str], colour: dict, state) -> Optional[Goal]:

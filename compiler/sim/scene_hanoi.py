@@ -23,6 +23,7 @@ from typing import Mapping, Optional
 
 from . import catalogue
 from .instructions import Goal
+from .layout import NoGoal
 from .relations import level, on_table, support
 from .spec import Body, Draft, SceneSpec
 from .truth import atom
@@ -137,7 +138,7 @@ def goal(rng: random.Random, spec: SceneSpec, state: frozenset, domain) -> Goal:
         made = _make(kind, rng, pegs, disks, colours, state)
         if made is not None and not set(made.facts) <= state:
             return made
-    raise ValueError(f"no goal fits the hanoi scene {spec.variant}/{spec.seed}")
+    raise NoGoal(f"no goal fits the hanoi scene {spec.variant}/{spec.seed}")
 
 
 def _make(kind, rng, pegs, disks, colours, state) -> Optional[Goal]:

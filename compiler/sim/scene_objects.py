@@ -10,13 +10,20 @@ Variants
            start inside a container or on the shelf
 
 The table top is split into three areas as seen in the image:
-``table-left`` (y < -0.14), ``table-centre`` and ``table-right``
-(y > 0.14); every scene declares all three, and an item on the table is
+``table-left`` (y < -1/6 m), ``table-centre`` and ``table-right``
+(y > 1/6 m); every scene declares all three, and an item on the table is
 ``on`` the area that holds its centre (items are kept clear of the borders).
-A scene asked for more than 12 items has one container and no shelf (the
-items use the shelf's strip).  Items are named by class and numbered from left to right (``apple1``,
+A scene asked for more than 12 items has one container and no shelf.
+Items are named by class and numbered from left to right (``apple1``,
 ``apple2``); containers ``bowl1``, ``basket1``, ``box1``; the shelf
 ``shelf1``; the arm ``arm1``, holding nothing.
+
+Everything is laid out for the arm that will carry the goal out (see
+``owl2pddl.sim.layout``: the object-arrangement workcell): every item, the
+shelf and every container lies in reach of one base behind the scene; every
+item leaves the open hand room to come down on it at some grasp
+(``owl2pddl.sim.clearance``), as laid out and again as settled; and a goal
+is drawn only if its items fit, one after another, where it puts them.
 """
 from __future__ import annotations
 
@@ -26,7 +33,9 @@ from typing import Mapping, Optional
 
 from . import catalogue
 from .instructions import NOUNS, Goal, place_phrase
-from .layout import SHELF_STRIP, WORKSPACE, LayoutFailed, place
+from .clearance import Room, fit_items, room_of, standing_height
+from .layout import REACH, TABLE, LayoutFailed, NoGoal, in_reach, place
+from .placing import REGION_INSET
 from .relations import in_region, inside, on_table, rests_on
 from .spec import Body, Draft, Footprint, SceneSpec, lying_quat, yaw_quat
 from .truth import atom, subtypes
@@ -37,19 +46,28 @@ ARM = "arm1"
 COUNTS = {"plain": (3, 5), "LO": (10, 12), "MO": (5, 8), "R": (4, 7)}
 MIN_OBJECTS = 1
 MAX_OBJECTS = 16
-THIRD = (WORKSPACE[3] - WORKSPACE[2]) / 3
-AREAS = (("table-left", WORKSPACE[2], WORKSPACE[2] + THIRD),
-         ("table-centre", WORKSPACE[2] + THIRD, WORKSPACE[3] - THIRD),
-         ("table-right", WORKSPACE[3] - THIRD, WORKSPACE[3]))
+THIRD = (TABLE[3] - TABLE[2]) / 3
+AREAS = (("table-left", TABLE[2], TABLE[2] + THIRD),
+         ("table-centre", TABLE[2] + THIRD, TABLE[3] - THIRD),
+         ("table-right", TABLE[3] - THIRD, TABLE[3]))
+#: How deep the strip behind the shelf is that the camera cannot see (m).
+SHADOW = 0.08
+#: The arm's reach itself, for the corners of a container's floor.
+ARM_REACH = (0.3, 0.78)
 #: Items small enough to start inside a container or to share one.
 SMALL = ("apple", "tomato", "orange", "pear", "lemon", "cup", "fork", "spoon", "carrot")
 GROUPS = ("fruit", "vegetable", "cutlery", "dish")
+#: The least height of an item that may start in a container: the palm then
+#: clears the walls at some grasp (lower ones start on the shelf).
+TALL_IN_CONTAINER = 0.045
+#: How far below a container's rim the centre of an item put in it must be.
+RIM_MARGIN = 0.003
 
 
 def draft(rng: random.Random, variant: str, count: Optional[int] = None) -> Draft:
     n = count if count is not None else rng.randint(*COUNTS[variant])
     classes = _classes(rng, variant, n)
-    crowded = n > 12  # then one container and no shelf: its strip holds items
+    crowded = n > 12  # then one container and no shelf: its place holds items
     if crowded or variant == "LO":
         kinds = 1
     else:
@@ -57,29 +75,41 @@ def draft(rng: random.Random, variant: str, count: Optional[int] = None) -> Draf
     containers = rng.sample(sorted(catalogue.CONTAINERS), kinds)
     shelf = (variant in ("LO", "R") or rng.random() < 0.5) and not crowded
     fixtures = [_area(name, y0, y1) for name, y0, y1 in AREAS]
-    taken = []
-    for cls in sorted(containers):
-        look = catalogue.CONTAINERS[cls]
-        foot = place(rng, (look.size[0] / 2, look.size[1] / 2), taken, margin=0.04, yaw=0.0)
+    taken, room = [], Room()
+    holders = [("shelf", catalogue.SHELF)] if shelf else []
+    holders += [(cls, catalogue.CONTAINERS[cls]) for cls in sorted(containers)]
+    for cls, look in holders:  # the shelf first: the largest
+        half = (look.size[0] / 2, look.size[1] / 2)
+        foot = place(rng, half, taken, area=TABLE, margin=0.04, yaw=0.0,
+                     accept=lambda f, h=half: _holder_in_reach(f, h))
         taken.append(foot)
-        fixtures.append(Body(f"{cls}1", cls, "open-box", look.size,
+        if cls == "shelf":
+            # The strip behind the shelf, which the camera cannot see.
+            taken.append(Footprint(foot.cx - half[0] - SHADOW / 2, foot.cy, SHADOW / 2, half[1]))
+        fixtures.append(Body(f"{cls}1", cls, look.shape, look.size,
                              (foot.cx, foot.cy, look.size[2] / 2), colour=look.colour))
-    if shelf:
-        look = catalogue.SHELF
-        fixtures.append(Body("shelf1", "shelf", "shelf", look.size,
-                             (sum(SHELF_STRIP) / 2, 0.0, look.size[2] / 2), colour=look.colour))
+        room.add(fixtures[-1])
     hosts = _hosts(rng, variant, classes, fixtures)
     # The largest first: they are the hardest to fit in once the table fills.
     order = sorted(range(n), key=lambda i: -math.prod(_half(catalogue.ITEMS[classes[i]])))
-    back = WORKSPACE[0] if shelf else SHELF_STRIP[0] + 0.04
-    items = [_place_item(rng, classes[i], hosts[i], taken, fixtures, back) for i in order]
+    items = [_place_item(rng, classes[i], hosts[i], taken, fixtures, room, f"#{i}")
+             for i in order]
     bodies, intended = _named(items)
     intended.add(atom("handempty", ARM))
     return Draft(SceneSpec(DOMAIN, variant, 0, tuple(bodies), tuple(fixtures)), frozenset(intended))
 
 
+def _holder_in_reach(foot: Footprint, half: tuple[float, float]) -> bool:
+    """The arm reaches the centre of a container or the shelf and every
+    corner of its floor or board (a little inside its edge)."""
+    inner = (half[0] - catalogue.WALL - 0.02, half[1] - catalogue.WALL - 0.02)
+    return in_reach(foot.cx, foot.cy) and all(
+        in_reach(foot.cx + sx * inner[0], foot.cy + sy * inner[1], ARM_REACH)
+        for sx in (-1, 1) for sy in (-1, 1))
+
+
 def _area(name: str, y0: float, y1: float) -> Body:
-    x0, x1 = SHELF_STRIP[0], WORKSPACE[1]
+    x0, x1 = TABLE[0], TABLE[1]
     return Body(name, "table-area", "region", (x1 - x0, y1 - y0, 0.0),
                 ((x0 + x1) / 2, (y0 + y1) / 2, 0.0), bounds=(x0, x1, y0, y1))
 
@@ -99,36 +129,63 @@ def _classes(rng: random.Random, variant: str, n: int) -> list[str]:
 
 
 def _hosts(rng: random.Random, variant: str, classes: list[str], fixtures: list[Body]) -> list[str]:
-    """Where each item starts: an area name, a container or the shelf."""
+    """Where each item starts: an area name, a container or the shelf.  Only
+    an item tall enough for the palm to clear a container's walls while the
+    fingers close on it starts in a container; flat ones start on the shelf."""
     hosts = [""] * len(classes)
     if variant == "R":
         holders = [f.name for f in fixtures if f.shape in ("open-box", "shelf")]
+        shelves = [f.name for f in fixtures if f.shape == "shelf"]
         small = [i for i, c in enumerate(classes) if c in SMALL]
         for i in rng.sample(small, min(len(small), rng.randint(1, 3))):
-            hosts[i] = rng.choice(holders)
+            tall = _item_height(classes[i]) >= TALL_IN_CONTAINER
+            hosts[i] = rng.choice(holders if tall or not shelves else shelves)
     return hosts
 
 
-def _place_item(rng, cls: str, host: str, taken: list, fixtures: list[Body], back: float):
-    """(class, host, predicate, footprint, floor height) of one item."""
+def _item_height(cls: str) -> float:
+    look = catalogue.ITEMS[cls]
+    return look.size[0] if look.lying or look.shape == "sphere" else look.size[2]
+
+
+def _place_item(rng, cls: str, host: str, taken: list, fixtures: list[Body], room: Room,
+                key: str):
+    """(class, host, predicate, footprint, floor height) of one item, placed
+    where it leaves every item placed so far (and itself) a clear grasp."""
     look = catalogue.ITEMS[cls]
     half = _half(look)
+    accepted: list = []
+
+    def graspable(floor: float):
+        def accept(foot: Footprint) -> bool:
+            if not in_reach(foot.cx, foot.cy):
+                return False
+            body = _body(key, cls, foot, floor)
+            left = room.admits(body)
+            if left is not None:
+                accepted[:] = [(body, left)]
+            return left is not None
+        return accept
+
     if host:
         holder = next(f for f in fixtures if f.name == host)
         (x0, x1, y0, y1), floor = _surface(holder)
         others = [t for t in taken if not _covers(holder, t)]
-        foot = place(rng, half, others, area=(x0, x1, y0, y1), margin=0.02)
+        foot = place(rng, half, others, area=(x0, x1, y0, y1), margin=0.02,
+                     accept=graspable(floor))
         taken.append(foot)
+        room.add(*accepted[0])
         return cls, host, "in" if holder.shape == "open-box" else "on", foot, floor
     areas = list(AREAS)
     rng.shuffle(areas)
     for name, y0, y1 in areas:
         try:
-            foot = place(rng, half, taken, area=(back, WORKSPACE[1], y0 + 0.01, y1 - 0.01),
-                         margin=0.025, tries=150)
+            foot = place(rng, half, taken, area=(TABLE[0], TABLE[1], y0 + 0.01, y1 - 0.01),
+                         margin=0.025, tries=300, accept=graspable(0.0))
         except LayoutFailed:
             continue
         taken.append(foot)
+        room.add(*accepted[0])
         return cls, name, "on", foot, 0.0
     raise LayoutFailed(f"no room for a {cls}")
 
@@ -180,13 +237,6 @@ def _named(items) -> tuple[list[Body], set]:
     return bodies, intended
 
 
-def standing_height(body: Body) -> float:
-    """How tall the body is as it lies or stands (its AABB's height)."""
-    x, y, _, _ = body.orientation
-    lying = body.shape in ("cylinder", "capsule") and abs(x) + abs(y) > 0.5
-    return body.size[0] if lying or body.shape == "sphere" else body.size[2]
-
-
 def facts(spec: SceneSpec, poses: Mapping[str, Pose]) -> Optional[frozenset]:
     containers = [f for f in spec.fixtures if f.shape == "open-box"]
     shelves = [f for f in spec.fixtures if f.shape == "shelf"]
@@ -207,6 +257,16 @@ def facts(spec: SceneSpec, poses: Mapping[str, Pose]) -> Optional[frozenset]:
     return frozenset(out)
 
 
+def workable(spec: SceneSpec) -> bool:
+    """The settled scene is one the arm can work in: every item's centre
+    in reach of the arm's base, and a grasp of every item that leaves the
+    hand clear (a ball that rolled a little while the scene settled may
+    have closed the gap the layout left)."""
+    room = room_of(spec.bodies())
+    return all(in_reach(o.position[0], o.position[1], (REACH[0] - 0.01, REACH[1] + 0.01))
+               and room.clear[o.name] for o in spec.objects)
+
+
 def objects(spec: SceneSpec) -> list[tuple[str, str]]:
     return ([(ARM, "arm")] + [(o.name, o.cls) for o in spec.objects]
             + [(f.name, f.cls) for f in spec.fixtures])
@@ -222,7 +282,7 @@ def goal(rng: random.Random, spec: SceneSpec, state: frozenset, domain) -> Goal:
         made = _make(kind, rng, spec, state, domain)
         if made is not None and not set(made.facts) <= state:
             return made
-    raise ValueError(f"no goal fits the object-arrangement scene {spec.variant}/{spec.seed}")
+    raise NoGoal(f"no goal fits the object-arrangement scene {spec.variant}/{spec.seed}")
 
 
 def _make(kind: str, rng: random.Random, spec: SceneSpec, state, domain) -> Optional[Goal]:
@@ -248,11 +308,13 @@ def _make(kind: str, rng: random.Random, spec: SceneSpec, state, domain) -> Opti
         slots = (("items", tuple(f"the {NOUNS[items[m]][0]}" for m in members)),)
     if kind.endswith("-in"):
         target = containers[rng.choice(sorted(containers))]
-        if not _fits(members, items, target):
+        if not goal_fits(spec, state, members, target, "in"):
             return None
         return Goal(kind, slots + (("container", NOUNS[target.cls][0]),),
                     tuple(atom("in", m, target.name) for m in members))
     target = rng.choice(places)
+    if not goal_fits(spec, state, members, target, "on"):
+        return None
     return Goal(kind, slots + (("place", place_phrase(target.name, target.cls)),),
                 tuple(atom("on", m, target.name) for m in members))
 
@@ -261,8 +323,29 @@ def _members(items: dict[str, str], classes: frozenset) -> list[str]:
     return sorted(n for n, c in items.items() if c in classes)
 
 
-def _fits(members: list[str], items: dict[str, str], container: Body) -> bool:
-    """Room for the items on the container's floor (by area, with slack)."""
-    area = sum(4 * math.prod(_half(catalogue.ITEMS[items[m]])) for m in members)
-    inner = (container.size[0] - 2 * catalogue.WALL) * (container.size[1] - 2 * catalogue.WALL)
-    return area <= 0.5 * inner
+def goal_fits(spec: SceneSpec, state: frozenset, members: list[str], target: Body,
+              predicate: str) -> bool:
+    """The arm can do it: every item the goal moves can be grasped where it
+    is, and they all fit, one after another, where the goal puts them, each
+    with room for the hand to let go; an item put in a container sits with
+    its centre below the rim (else it is not seen to be in it)."""
+    bodies = {b.name: b for b in spec.bodies()}
+    movers = [bodies[m] for m in members if atom(predicate, m, target.name) not in state]
+    if target.shape == "region":
+        xmin, xmax, ymin, ymax = target.bounds
+        rect = (xmin + REGION_INSET, xmax - REGION_INSET, ymin + REGION_INSET, ymax - REGION_INSET)
+        floor = 0.0
+    else:
+        rect, floor = _surface(target)
+    if target.shape == "open-box":
+        rim = target.position[2] + target.size[2] / 2
+        if any(floor + standing_height(b) / 2 > rim - RIM_MARGIN for b in movers):
+            return False
+    return fit_items(room_of(spec.bodies()), movers, rect, floor, _set_down, allowed=in_reach)
+
+
+def _set_down(body: Body, x: float, y: float, yaw: float, floor: float) -> Body:
+    """``body`` lying or standing at (x, y) on a floor at ``floor``, its
+    long side along ``yaw``."""
+    half = _half(catalogue.ITEMS[body.cls])
+    return _body(body.name, body.cls, Footprint(x, y, half[0], half[1], yaw), floor)

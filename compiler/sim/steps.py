@@ -21,10 +21,10 @@ from .. import ir
 from ..reasons import Reason
 from .observe import agent_objects, format_atom, observed_facts
 from .grasps import extent_after, footprint, grasp_candidates
-from .placing import free_spots, rect_of, support_height
+from .placing import REGION_INSET, free_spots, rect_of, support_height
 from .primitives import GroundAction, GroundAtom, Primitive, ground_action, primitive_for
 from .record import RecordOptions
-from .robot import ArmOptions, Motion, Panda
+from .robot import RELEASE_OPENING, ArmOptions, Motion, Panda
 
 OK = Motion(True)
 #: How far to either side of its path the hand (and what it holds) may
@@ -41,15 +41,17 @@ class ExecOptions:
     """``reach``: the band of horizontal distances from the arm's base in
     which it sets objects down; ``settle_steps``: at most this many steps
     after an action for the scene to come to rest; ``spot_tries``: how many
-    free spots to test for a collision-free release, and ``drops`` the
-    heights above the support (m) tried at each, lowest first, letting the
-    object fall the rest; ``record``: GIF frames."""
+    free spots to test for a collision-free release (at least
+    ``spot_apart`` from one another), and ``drops`` the heights above the
+    support (m) to release at, lowest first (each at every spot before the
+    next), letting the object fall the rest; ``record``: GIF frames."""
 
     arm: ArmOptions = ArmOptions()
     settle_steps: int = 240
     check_preconditions: bool = True
     reach: tuple[float, float] = (0.3, 0.78)
     spot_tries: int = 24
+    spot_apart: float = 0.03
     grasp_attempts: int = 3
     drops: tuple[float, ...] = (0.0, 0.015, 0.03, 0.045)
     record: RecordOptions = RecordOptions()
@@ -192,7 +194,8 @@ class StepRunner:
         others = self.obstacle_ids({name})
         verdicts, attempts, failed = [], 0, None
         for grasp in grasps:
-            grasp = dataclasses.replace(grasp, yaw=self.arm.hand_yaw(grasp.yaw))
+            grasp = dataclasses.replace(grasp, yaw=self.arm.hand_yaw(grasp.yaw,
+                                                                     at=grasp.position[:2]))
             verdicts.append(self.arm.check_pose(grasp.position, grasp.yaw, others,
                                                 grasped=self.ids[name]))
             if verdicts[-1]:
@@ -241,30 +244,41 @@ class StepRunner:
         others = self.obstacle_ids({name} | ({prim.target} if prim.relation == "resting-on"
                                              else set()))
         tried, verdicts = 0, []
-        # As held, then turned a quarter, then squared with the table's axes
-        # either way (a long item may fit only so).
+        # Squared with the table's axes either way first (a long item then
+        # covers the least of a container or an area, leaving room for what
+        # comes after), then as held, then turned a quarter.
         for turn in _turns(heading, length > width + 1e-3):
-            yaw = self.arm.hand_yaw(self.arm.yaw() + turn)
             extent = extent_after(length, width, heading, turn)
             spots = self.spots(prim, extent, (pose.position[0], pose.position[1]))
             if isinstance(spots, Motion):
                 return spots
-            for spot in itertools.islice(spots, self.options.spot_tries):
-                tried += 1
-                support = support_height(self.world.client, spot, extent, travel + 0.01,
-                                         frozenset(through))
-                # The lowest release at which nothing is touched: just above the
-                # support, or a little higher, letting the object drop the rest
-                # (the palm may not reach down past a container's rim).
-                for drop in self.options.drops:
+            spots = list(itertools.islice(_spread(spots, self.options.spot_apart),
+                                          self.options.spot_tries))
+            tried += len(spots)
+            yaws = [self.arm.hand_yaw(self.arm.yaw() + turn, at=spot) for spot in spots]
+            supports = [support_height(self.world.client, spot, extent, travel + 0.01,
+                                       frozenset(through)) for spot in spots]
+            out_of_reach: set[int] = set()
+            # The lowest release at which nothing is touched, at any of the
+            # spots: just above the support, or a little higher, letting the
+            # object drop the rest (the palm may not reach down past a
+            # container's rim).  Lowest first: an object let go of low is set
+            # down gently, and where the fingers went down beside it, they
+            # can go down again to pick it up.
+            for drop in self.options.drops:
+                for k, (spot, yaw, support) in enumerate(zip(spots, yaws, supports)):
+                    if k in out_of_reach:
+                        continue
                     tcp = (*self.arm.tcp_for(spot, yaw), self.arm.release_height(support) + drop)
-                    verdicts.append(self.arm.check_pose(tcp, yaw, others))
+                    verdicts.append(self.arm.check_pose(
+                        tcp, yaw, others, finger_margin=RELEASE_OPENING + 0.002))
                     if not verdicts[-1]:
                         travel = self.travel_top({name}, (self.arm.tcp()[0][:2], tcp[:2]))
                         over = (*tcp[:2], self.arm.carry_z(support, travel))
                         if not self.arm.reachable(over, yaw):
                             verdicts[-1] = "unreachable"
-                            break
+                            out_of_reach.add(k)
+                            continue
                         return self.arm.place(spot, support, travel, drop, yaw)
             if prim.relation == "resting-on":
                 break  # one spot, the target's top: turning changes nothing there
@@ -290,15 +304,21 @@ class StepRunner:
             if body is None:
                 return Motion(False, "unknown-object", f"there is no '{target}' to put it in or on")
             if body.shape == "region":
-                area = tuple(body.bounds)
+                xmin, xmax, ymin, ymax = body.bounds
+                area = rect_of(((xmin, ymin, 0.0), (xmax, ymax, 0.0)), REGION_INSET)
             else:
                 shrink = _wall() + 0.01 if prim.relation == "inside" else 0.0
                 area = rect_of(self._aabb(target), shrink)
-            # Nearest the arm first: in reach, and a container fills from
-            # its near corner, leaving room for what comes after.
+            # Nearest the arm first: in reach.  A container fills from the
+            # corner nearest the arm, leaving room for what comes after.
             half = (size[0] / 2, size[1] / 2)
-            prefer = (min(max(self.base[0], area[0] + half[0]), area[1] - half[0]),
-                      min(max(self.base[1], area[2] + half[1]), area[3] - half[1]))
+            xs, ys = (area[0] + half[0], area[1] - half[0]), (area[2] + half[1], area[3] - half[1])
+            if prim.relation == "inside":
+                prefer = (min(xs, key=lambda v: abs(v - self.base[0])),
+                          min(ys, key=lambda v: abs(v - self.base[1])))
+            else:  # the point of the area nearest the middle of the reach band
+                middle = self._comfortable(((xs[0] + xs[1]) / 2, (ys[0] + ys[1]) / 2))
+                prefer = (min(max(middle[0], xs[0]), xs[1]), min(max(middle[1], ys[0]), ys[1]))
             skip = {name, target}
         obstacles = [self._aabb(n) for n, b in self.bodies.items()
                      if n not in skip and b.shape != "region"]
@@ -307,6 +327,16 @@ class StepRunner:
         lo_r, hi_r = self.options.reach
         return free_spots(area, size, obstacles, prefer,
                           allowed=lambda x, y: lo_r <= math.dist((x, y), self.base) <= hi_r)
+
+    def _comfortable(self, towards) -> tuple[float, float]:
+        """The point in the middle of the reach band, on the way from the
+        arm's base towards ``towards``: near the band's edges the arm folds
+        or stretches into poses it may not get out of."""
+        lo, hi = self.options.reach
+        dx, dy = towards[0] - self.base[0], towards[1] - self.base[1]
+        norm = math.hypot(dx, dy) or 1.0
+        r = (lo + hi) / 2
+        return (self.base[0] + dx / norm * r, self.base[1] + dy / norm * r)
 
     def obstacle_ids(self, exclude: set[str]) -> list[int]:
         """Every body the arm must not touch: the scene's but ``exclude``,
@@ -351,16 +381,29 @@ _RELATION_WORDS = {"inside": "into", "on-surface": "on", "resting-on": "on", "on
 
 
 def _turns(heading: float, oblong: bool) -> list[float]:
-    """Hand turns to try when setting an object down: none, a quarter, and
-    the two that square an oblong footprint with the x and y axes; the same
-    turn (mod a half turn) once."""
-    turns = [0.0, math.pi / 2] + ([-heading, math.pi / 2 - heading] if oblong else [])
+    """Hand turns to try when setting an object down: the two that square an
+    oblong footprint with the x and y axes, then none and a quarter; the
+    same turn (mod a half turn) once.  A footprint that is not oblong is
+    set down as held."""
+    if not oblong:
+        return [0.0]
     out: list[float] = []
-    for t in turns:
+    for t in (-heading, math.pi / 2 - heading, 0.0, math.pi / 2):
         t = (t + math.pi / 2) % math.pi - math.pi / 2
         if all(abs(math.sin(t - u)) > 0.02 for u in out):
             out.append(t)
-    return out if oblong else out[:1]
+    return out
+
+
+def _spread(spots, apart: float):
+    """``spots`` in their order, less those within ``apart`` of one already
+    given: a few tries then cover more of the area than a cluster of
+    neighbouring grid points, which a neighbour would block alike."""
+    given: list = []
+    for spot in spots:
+        if all(math.dist(spot, g) >= apart for g in given):
+            given.append(spot)
+            yield spot
 
 
 def _near_segment(rect, a, b, margin: float) -> bool:
