@@ -99,6 +99,55 @@ def test_object_arrangement_scene_item_goes_in_and_comes_out():
     assert f"(in {item} {container})" not in second.facts
 
 
+@pytest.mark.parametrize("variant,seed", [("LO", 0), ("R", 1)])
+def test_object_arrangement_goal_is_carried_out_by_an_arm_mounted_for_the_whole_scene(
+        variant, seed):
+    """As ``owl2pddl run`` does it: one arm mounted for every body of the
+    scene (not for the plan), the planner's plan for the scene's own goal.
+    A crowded scene (long thin items among tall ones, containers, the
+    shelf) is laid out for that: every item in reach of one base, with room
+    for the hand to grasp it and room where the goal puts it."""
+    from owl2pddl.plan import solve
+    from owl2pddl.sim.layout import ARM_BASE
+
+    scene, domain, problem = scene_problem("object-arrangement", variant, seed, None)
+    found = solve(domain, problem, timeout=60)
+    assert found.ok, found.reasons
+    with build_world(scene.spec) as world:
+        arm = mount_arm(world)
+        base = arm._base_xy
+        result = execute_plan(world, domain, found.steps, problem=problem,
+                              grounding=kb_grounding("object-arrangement"), arm=arm)
+    assert result.ok, result.reasons
+    assert base[0] < min(b.position[0] for b in scene.spec.objects)  # behind the scene
+    assert abs(base[0] - ARM_BASE[0]) < 0.15 and abs(base[1] - ARM_BASE[1]) < 0.15
+
+
+def test_the_wrist_stays_mid_range_for_a_target_to_one_side():
+    """Of the two hand yaws that grip alike, the one chosen for a target
+    well to the side of the arm's heading leaves joint 7 far from its
+    limits (measured from the heading, it went past them)."""
+    import math
+
+    import pybullet as p
+
+    from owl2pddl.sim.robot import LOWER, UPPER, Panda
+
+    client = p.connect(p.DIRECT)
+    try:
+        arm = Panda(client, (0.0, 0.0, 0.0))
+        for azimuth in (-1.2, -0.8, 0.0, 0.8, 1.2):
+            target = (0.45 * math.cos(azimuth), 0.45 * math.sin(azimuth), 0.05)
+            for yaw in (-1.5, -0.75, 0.0, 0.75, 1.5):
+                chosen = arm.hand_yaw(yaw, at=target[:2])
+                assert math.isclose(math.sin(2 * chosen), math.sin(2 * yaw), abs_tol=1e-9)
+                q, error = arm._solve(target, chosen)
+                assert error < 0.01
+                assert LOWER[6] + 0.5 < q[6] < UPPER[6] - 0.5, (azimuth, yaw, q[6])
+    finally:
+        p.disconnect(client)
+
+
 # ---------------------------------------------------------------------------
 # A small world made by hand: three blocks in easy reach
 

@@ -259,3 +259,90 @@ def test_cli_writes_one_scene_and_refuses_bad_usage(tmp_path):
     assert (tmp_path / "one" / "problem.pddl").is_file()
     assert main(["scene", "--domain", "all", "-o", str(tmp_path / "two")]) == 2
     assert main(["scene", "--domain", "hanoi", "--objects", "0", "-o", str(tmp_path / "x")]) == 2
+
+
+# ---------------------------------------------------------------------------
+# Scenes the arm can work in
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_object_arrangement_items_are_in_reach_with_room_for_the_hand(variant):
+    """Every item lies in reach of the arm standing behind the scene, and
+    leaves the open hand (21 cm along the way its fingers close) room to
+    come down on it at some grasp: no container wall, shelf or tall
+    neighbour under the palm, nothing between the fingers."""
+    from owl2pddl.sim.clearance import room_of
+    from owl2pddl.sim.layout import ARM_BASE, REACH
+
+    s = scene("object-arrangement", variant)
+    room = room_of(s.spec.bodies())
+    for item in s.spec.objects:
+        distance = ((item.position[0] - ARM_BASE[0]) ** 2 + (item.position[1] - ARM_BASE[1]) ** 2) ** 0.5
+        assert REACH[0] - 0.01 <= distance <= REACH[1] + 0.01, item.name
+        assert room.clear[item.name], f"{item.name}: no grasp leaves the hand clear"
+
+
+def test_room_for_the_hand_sees_walls_and_tall_neighbours():
+    """A spoon beside a container wall or a mug has no clear grasp; in the
+    open, or beside a fork (lower than the palm), it has."""
+    import math
+
+    from owl2pddl.sim import catalogue
+    from owl2pddl.sim.clearance import room_of
+    from owl2pddl.sim.spec import Body, yaw_quat
+
+    def item(name, cls, x, y):
+        """Lying along y (the fingers close along x), or standing."""
+        look = catalogue.ITEMS[cls]
+        z = (look.size[0] if look.lying else look.size[2]) / 2
+        return Body(name, cls, look.shape, look.size, (x, y, z), yaw_quat(math.pi / 2),
+                    look.colour, 0.1)
+
+    bowl = catalogue.CONTAINERS["bowl"]
+    container = Body("bowl1", "bowl", "open-box", bowl.size, (0.0, 0.0, bowl.size[2] / 2))
+    spoon_x = bowl.size[0] / 2 + 0.04  # 4 cm from the wall
+    assert not room_of([container, item("spoon1", "spoon", spoon_x, 0.0)]).clear["spoon1"]
+    assert room_of([item("spoon1", "spoon", spoon_x, 0.0)]).clear["spoon1"]
+    assert not room_of([item("spoon1", "spoon", 0.0, 0.0),
+                        item("mug1", "mug", 0.07, 0.0)]).clear["spoon1"]
+    assert room_of([item("spoon1", "spoon", 0.0, 0.0),
+                    item("fork1", "fork", 0.09, 0.0)]).clear["spoon1"]
+
+
+def test_a_goal_must_fit_where_it_puts_the_items():
+    """Room on a container's floor for every item the goal puts in it (one
+    after another, each with room for the hand to let go), and an item in a
+    container sits below its rim, as perception decides "in"."""
+    from owl2pddl.sim import catalogue, scene_objects
+    from owl2pddl.sim.spec import Body
+
+    def item(name, cls, x, y):
+        look = catalogue.ITEMS[cls]
+        z = (look.size[0] if look.lying else look.size[2]) / 2
+        return Body(name, cls, look.shape, look.size, (x, y, z), colour=look.colour, mass=0.1)
+
+    def box(name, cls, x, y):
+        look = catalogue.CONTAINERS[cls]
+        return Body(name, cls, "open-box", look.size, (x, y, look.size[2] / 2), colour=look.colour)
+
+    bowl, crate = box("bowl1", "bowl", -0.2, -0.3), box("box1", "box", -0.2, 0.3)
+    apples = [item(f"apple{k}", "apple", 0.05, -0.5 + 0.12 * k) for k in range(1, 7)]
+    mug = item("mug1", "mug", -0.1, 0.0)
+    spec = scene_objects.SceneSpec("object-arrangement", "plain", 0, (*apples, mug), (bowl, crate))
+    state = frozenset()
+    names = [a.name for a in apples]
+    assert scene_objects.goal_fits(spec, state, names[:1], bowl, "in")
+    assert not scene_objects.goal_fits(spec, state, names, bowl, "in")
+    # A mug sticks out of the shallow bowl (not "in" it), not out of the box.
+    assert not scene_objects.goal_fits(spec, state, ["mug1"], bowl, "in")
+    assert scene_objects.goal_fits(spec, state, ["mug1"], crate, "in")
+
+
+@pytest.mark.parametrize("domain,variant", ALL)
+def test_the_goal_can_be_planned(domain, variant):
+    """Goals are solvable by construction: the planner finds a plan."""
+    from owl2pddl.plan import solve
+
+    s = scene(domain, variant)
+    found = solve(kb_domain(domain), parsed(s), timeout=60)
+    assert found.ok, found.reasons
