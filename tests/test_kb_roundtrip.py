@@ -8,7 +8,6 @@ generated (hypothesis) round trips live in ``test_properties.py``.
 from __future__ import annotations
 
 import re
-import time
 from dataclasses import fields, is_dataclass
 
 import pytest
@@ -592,8 +591,9 @@ def test_corpus_round_trips(corpus):
 
 
 @pytest.mark.slow
-def test_extraction_is_fast_on_the_scale_corpus(corpus):
-    """About 0.1 s here for the ~1,600-fact instance; the bound leaves room."""
+def test_extraction_of_the_largest_scale_instance_is_lossless(corpus):
+    """The ~1,600-fact instance comes back whole (its speed is measured by
+    benchmarks/bench_compiler.py, not here: tests do not time things)."""
     parser = _parser()
     scale = next((pair for pair in corpus if pair[0] == "scale"), None)
     if scale is None:
@@ -603,6 +603,4 @@ def test_extraction_is_fast_on_the_scale_corpus(corpus):
     biggest = max(problem_files, key=lambda p: p.stat().st_size)
     problem = parser.parse_problem(biggest.read_text(), str(biggest), domain)
     graph = populate_domain(domain, "t") + populate_problem(problem, "t")
-    start = time.perf_counter()
     assert extract_problem(graph, "t", problem.name) == problem
-    assert time.perf_counter() - start < 1.0
