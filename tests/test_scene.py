@@ -282,6 +282,26 @@ def test_object_arrangement_items_are_in_reach_with_room_for_the_hand(variant):
         assert room.clear[item.name], f"{item.name}: no grasp leaves the hand clear"
 
 
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_object_arrangement_items_are_not_hidden_behind_tall_things(variant):
+    """No item on the table lies in what a tall item or a container hides
+    from the camera (a knife behind a mug shows as two short black
+    things, and the detector counts two knives)."""
+    from owl2pddl.sim.clearance import body_top, solids
+    from owl2pddl.sim.layout import shadow
+    from owl2pddl.sim.scene_objects import CASTS
+    from owl2pddl.sim.spec import footprints_overlap
+
+    s = scene("object-arrangement", variant)
+    low = [o for o in s.spec.objects if o.position[2] < 0.1]  # not on the shelf
+    containers = [f for f in s.spec.fixtures if f.shape == "open-box"]
+    for tall in [o for o in low if body_top(o) >= CASTS] + containers:
+        hidden = shadow(solids(tall)[0].foot, tall.size[2] if tall in containers else body_top(tall))
+        for item in low:
+            if item.name != tall.name:
+                assert not footprints_overlap(solids(item)[0].foot, hidden), (item.name, tall.name)
+
+
 def test_room_for_the_hand_sees_walls_and_tall_neighbours():
     """A spoon beside a container wall or a mug has no clear grasp; in the
     open, or beside a fork (lower than the palm), it has."""

@@ -15,8 +15,9 @@ grasp (and the new body has one) leaves the executor a grasp to find
 (``Panda.check_pose`` still decides): long thin items lie far enough from
 container walls, the shelf and tall neighbours for the palm, low ones may
 lie under another item's palm but not between its fingers.  The same test,
-with the hand raised as a release may be, says whether a goal's items fit
-where the goal puts them (``fit_items``).
+with the palm raised as a release may raise it, says whether a goal's
+items fit where the goal puts them (``fit_items``), among boxes as the
+executor's search for free spots sees them.
 
 Plain geometry (no pybullet); the hand's sizes are ``owl2pddl.sim.robot``'s.
 """

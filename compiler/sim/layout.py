@@ -78,3 +78,21 @@ TABLE = (ARM_BASE[0] + 0.13, 0.14, -0.5, 0.5)
 def in_reach(x: float, y: float, band: tuple[float, float] = REACH) -> bool:
     """(x, y) lies in ``band`` around the arm's base."""
     return band[0] <= math.dist((x, y), ARM_BASE) <= band[1]
+
+
+def shadow(foot: Footprint, height: float) -> Footprint:
+    """The part of the table top behind a body of ``height`` on ``foot``
+    that the body hides from the scene camera: a strip beyond the body, away
+    from the camera, as wide as the body and as long as the shadow its top
+    casts from the camera's eye.  Whatever lies there shows in pieces (a
+    knife behind a mug shows as two short black things) or not at all."""
+    from .render import EYE
+
+    dx, dy = foot.cx - EYE[0], foot.cy - EYE[1]
+    away = math.hypot(dx, dy) or 1.0
+    radius = math.hypot(foot.hx, foot.hy)
+    length = (away + radius) * height / max(EYE[2] - height, 1e-3) + 0.01
+    ux, uy = dx / away, dy / away
+    middle = radius + length / 2
+    return Footprint(foot.cx + ux * middle, foot.cy + uy * middle, length / 2, radius,
+                     math.atan2(uy, ux))

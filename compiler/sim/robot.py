@@ -3,7 +3,8 @@
 The arm's URDF ships with pybullet's data (``franka_panda/panda.urdf``).  It
 is loaded with a fixed base, and every motion is a straight Cartesian path of
 the tool centre point (the ``panda_grasptarget`` link, between the
-fingertips) cut into short waypoints; each waypoint is solved with
+fingertips), or two through a point further out where the straight one would
+pass close in front of the base, cut into short waypoints; each waypoint is solved with
 ``pybullet.calculateInverseKinematics`` (joint limits, ranges and a rest
 pose for the null space, so the elbow stays up and the solution does not
 wander between calls) and followed with joint position control.  The hand
@@ -58,6 +59,9 @@ TIP_BELOW_TCP = 0.012   # m: the fingertips reach this far below the TCP
 PALM_ABOVE_TCP = 0.035  # m: the palm's underside is this far above the TCP
 MAX_GRASP_WIDTH = 0.072  # m: the widest object the open hand can close on
 RELEASE_OPENING = 0.006  # m per finger the hand opens to let go of an object
+#: How far from the base (horizontally, m) a path passes at the least
+#: where it crosses in front of the arm (see ``Panda._move``).
+VIA_RADIUS = 0.48
 #: The hand's yaw minus the arm's azimuth at which the wrist (joint 7) is
 #: mid-range, the hand pointing down (see ``Panda.hand_yaw``).
 WRIST_NEUTRAL = math.pi / 4
@@ -362,6 +366,37 @@ class Panda:
 
     # -- motion -------------------------------------------------------------
     def _move(self, target: Sequence[float], yaw: float) -> Motion:
+        """Go to ``target``: in a straight line, or, where that line would
+        pass close in front of the base (from one side of the arm to the
+        other), through a point on the arc at a comfortable distance: close
+        to its base the arm folds up, and a straight path there swings its
+        links low and fast."""
+        via = self._via(self.tcp()[0], target)
+        if via is not None:
+            return _chain(lambda: self._straight(via, yaw), lambda: self._straight(target, yaw))
+        return self._straight(target, yaw)
+
+    def _via(self, start: Sequence[float], end: Sequence[float]) -> Optional[tuple]:
+        """The point to pass through on the way from ``start`` to ``end``,
+        or ``None`` when the straight line keeps ``VIA_RADIUS`` from the base
+        (horizontally) or comes no closer than its ends do."""
+        bx, by = self._base_xy
+        sx, sy, ex, ey = start[0] - bx, start[1] - by, end[0] - bx, end[1] - by
+        dx, dy = ex - sx, ey - sy
+        length2 = dx * dx + dy * dy
+        if length2 < 1e-6:
+            return None
+        t = min(1.0, max(0.0, -(sx * dx + sy * dy) / length2))
+        cx, cy = sx + t * dx, sy + t * dy
+        near = math.hypot(cx, cy)
+        ends = min(math.hypot(sx, sy), math.hypot(ex, ey))
+        if not 0.05 < t < 0.95 or near >= VIA_RADIUS or near > ends - 0.03 or near < 1e-6:
+            return None
+        scale = VIA_RADIUS / near
+        z = max(start[2], end[2])
+        return (bx + cx * scale, by + cy * scale, z)
+
+    def _straight(self, target: Sequence[float], yaw: float) -> Motion:
         """Follow a straight TCP path to ``target`` through waypoints; refuse
         before moving when the target itself has no IK solution close enough."""
         q_goal, error = self._solve(target, yaw)

@@ -40,7 +40,7 @@ FORMAT = 1
 VARIANTS = ("plain", "LO", "MO", "R")
 BUILDERS = {m.DOMAIN: m for m in (scene_blocks, scene_hanoi, scene_objects)}
 DOMAINS = tuple(BUILDERS)
-MAX_ATTEMPTS = 30
+MAX_ATTEMPTS = 60
 #: The least share of its outline the camera must see of a body with
 #: nothing on it, and the least number of pixels of any body (one under
 #: another shows only its sides).

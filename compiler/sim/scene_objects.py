@@ -34,10 +34,10 @@ from typing import Mapping, Optional
 from . import catalogue
 from .instructions import NOUNS, Goal, place_phrase
 from .clearance import Room, fit_items, room_of, standing_height
-from .layout import REACH, TABLE, LayoutFailed, NoGoal, in_reach, place
+from .layout import REACH, TABLE, LayoutFailed, NoGoal, in_reach, place, shadow
 from .placing import REGION_INSET
 from .relations import in_region, inside, on_table, rests_on
-from .spec import Body, Draft, Footprint, SceneSpec, lying_quat, yaw_quat
+from .spec import Body, Draft, Footprint, SceneSpec, footprints_overlap, lying_quat, yaw_quat
 from .truth import atom, subtypes
 from .world import Pose
 
@@ -52,6 +52,8 @@ AREAS = (("table-left", TABLE[2], TABLE[2] + THIRD),
          ("table-right", TABLE[3] - THIRD, TABLE[3]))
 #: How deep the strip behind the shelf is that the camera cannot see (m).
 SHADOW = 0.08
+#: Bodies at least this tall hide what lies right behind them (m).
+CASTS = 0.04
 #: The arm's reach itself, for the corners of a container's floor.
 ARM_REACH = (0.3, 0.78)
 #: Items small enough to start inside a container or to share one.
@@ -75,7 +77,7 @@ def draft(rng: random.Random, variant: str, count: Optional[int] = None) -> Draf
     containers = rng.sample(sorted(catalogue.CONTAINERS), kinds)
     shelf = (variant in ("LO", "R") or rng.random() < 0.5) and not crowded
     fixtures = [_area(name, y0, y1) for name, y0, y1 in AREAS]
-    taken, room = [], Room()
+    taken, room, sight = [], Room(), Sight()
     holders = [("shelf", catalogue.SHELF)] if shelf else []
     holders += [(cls, catalogue.CONTAINERS[cls]) for cls in sorted(containers)]
     for cls, look in holders:  # the shelf first: the largest
@@ -86,13 +88,15 @@ def draft(rng: random.Random, variant: str, count: Optional[int] = None) -> Draf
         if cls == "shelf":
             # The strip behind the shelf, which the camera cannot see.
             taken.append(Footprint(foot.cx - half[0] - SHADOW / 2, foot.cy, SHADOW / 2, half[1]))
+        else:
+            sight.add(foot, look.size[2], item=False)
         fixtures.append(Body(f"{cls}1", cls, look.shape, look.size,
                              (foot.cx, foot.cy, look.size[2] / 2), colour=look.colour))
         room.add(fixtures[-1])
     hosts = _hosts(rng, variant, classes, fixtures)
     # The largest first: they are the hardest to fit in once the table fills.
     order = sorted(range(n), key=lambda i: -math.prod(_half(catalogue.ITEMS[classes[i]])))
-    items = [_place_item(rng, classes[i], hosts[i], taken, fixtures, room, f"#{i}")
+    items = [_place_item(rng, classes[i], hosts[i], taken, fixtures, room, sight, f"#{i}")
              for i in order]
     bodies, intended = _named(items)
     intended.add(atom("handempty", ARM))
@@ -148,17 +152,42 @@ def _item_height(cls: str) -> float:
     return look.size[0] if look.lying or look.shape == "sphere" else look.size[2]
 
 
+class Sight:
+    """What the camera cannot see so far: the shadows of the tall bodies
+    placed (containers and items), and the items' footprints."""
+
+    def __init__(self):
+        self.shadows: list[Footprint] = []
+        self.items: list[Footprint] = []
+
+    def clear(self, foot: Footprint, height: float) -> bool:
+        """An item of ``height`` on ``foot`` is seen whole, and hides none
+        of the items placed so far."""
+        if any(footprints_overlap(foot, s) for s in self.shadows):
+            return False
+        return height < CASTS or not any(footprints_overlap(shadow(foot, height), f)
+                                         for f in self.items)
+
+    def add(self, foot: Footprint, height: float, item: bool = True) -> None:
+        if height >= CASTS:
+            self.shadows.append(shadow(foot, height))
+        if item:
+            self.items.append(foot)
+
+
 def _place_item(rng, cls: str, host: str, taken: list, fixtures: list[Body], room: Room,
-                key: str):
+                sight: Sight, key: str):
     """(class, host, predicate, footprint, floor height) of one item, placed
-    where it leaves every item placed so far (and itself) a clear grasp."""
+    where it leaves every item placed so far (and itself) a clear grasp and
+    where the camera sees it and every item whole."""
     look = catalogue.ITEMS[cls]
     half = _half(look)
+    height = _item_height(cls)
     accepted: list = []
 
-    def graspable(floor: float):
+    def graspable(floor: float, seen: bool = True):
         def accept(foot: Footprint) -> bool:
-            if not in_reach(foot.cx, foot.cy):
+            if not in_reach(foot.cx, foot.cy) or (seen and not sight.clear(foot, floor + height)):
                 return False
             body = _body(key, cls, foot, floor)
             left = room.admits(body)
@@ -171,10 +200,14 @@ def _place_item(rng, cls: str, host: str, taken: list, fixtures: list[Body], roo
         holder = next(f for f in fixtures if f.name == host)
         (x0, x1, y0, y1), floor = _surface(holder)
         others = [t for t in taken if not _covers(holder, t)]
+        # On the shelf an item stands above what could hide it on the table.
+        table_level = holder.shape == "open-box"
         foot = place(rng, half, others, area=(x0, x1, y0, y1), margin=0.02,
-                     accept=graspable(floor))
+                     accept=graspable(floor, table_level))
         taken.append(foot)
         room.add(*accepted[0])
+        if table_level:
+            sight.add(foot, floor + height)
         return cls, host, "in" if holder.shape == "open-box" else "on", foot, floor
     areas = list(AREAS)
     rng.shuffle(areas)
@@ -186,6 +219,7 @@ def _place_item(rng, cls: str, host: str, taken: list, fixtures: list[Body], roo
             continue
         taken.append(foot)
         room.add(*accepted[0])
+        sight.add(foot, height)
         return cls, name, "on", foot, 0.0
     raise LayoutFailed(f"no room for a {cls}")
 

@@ -30,6 +30,9 @@ OK = Motion(True)
 #: How far to either side of its path the hand (and what it holds) may
 #: sweep, for the height it travels at (m).
 CORRIDOR = 0.15
+#: How far beyond the scene's bodies a block may be set down on the table
+#: when there is no free spot among them within reach (m).
+ON_TABLE_WIDER = 0.12
 #: Half the side of the square the arm's base stands on (m).
 BASE_FOOT = 0.11
 #: A settled scene moves slower than this (m/s), as the world defines it.
@@ -247,7 +250,11 @@ class StepRunner:
         # Squared with the table's axes either way first (a long item then
         # covers the least of a container or an area, leaving room for what
         # comes after), then as held, then turned a quarter.
-        for turn in _turns(heading, length > width + 1e-3):
+        oblong = length > width + 1e-3
+        # Held off its centre (a plate by its rim), a round object may be set
+        # down with the hand on any of four sides of it.
+        off_centre = not oblong and math.dist(self.arm.tcp()[0][:2], pose.position[:2]) > 0.01
+        for turn in _turns(heading, oblong, off_centre):
             extent = extent_after(length, width, heading, turn)
             spots = self.spots(prim, extent, (pose.position[0], pose.position[1]))
             if isinstance(spots, Motion):
@@ -255,7 +262,8 @@ class StepRunner:
             spots = list(itertools.islice(_spread(spots, self.options.spot_apart),
                                           self.options.spot_tries))
             tried += len(spots)
-            yaws = [self.arm.hand_yaw(self.arm.yaw() + turn, at=spot) for spot in spots]
+            yaws = [_wrap(self.arm.yaw() + turn) if off_centre
+                    else self.arm.hand_yaw(self.arm.yaw() + turn, at=spot) for spot in spots]
             supports = [support_height(self.world.client, spot, extent, travel + 0.01,
                                        frozenset(through)) for spot in spots]
             out_of_reach: set[int] = set()
@@ -299,6 +307,7 @@ class StepRunner:
             return iter([((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2)])
         if prim.relation == "on-table":
             area, prefer, skip = self.workspace(), here, {name}
+            wider = self.workspace(ON_TABLE_WIDER)
         else:
             body = self.bodies.get(target or "")
             if body is None:
@@ -325,8 +334,16 @@ class StepRunner:
         x, y = self.base  # the arm's own foot
         obstacles.append(((x - BASE_FOOT, y - BASE_FOOT, 0.0), (x + BASE_FOOT, y + BASE_FOOT, 0.3)))
         lo_r, hi_r = self.options.reach
-        return free_spots(area, size, obstacles, prefer,
-                          allowed=lambda x, y: lo_r <= math.dist((x, y), self.base) <= hi_r)
+
+        def within(x, y):
+            return lo_r <= math.dist((x, y), self.base) <= hi_r
+
+        found = free_spots(area, size, obstacles, prefer, allowed=within)
+        if prim.relation != "on-table":
+            return found
+        # Among the bodies first; only when nothing there is free and in
+        # reach, a little further out on the table.
+        return _first_nonempty(found, free_spots(wider, size, obstacles, prefer, allowed=within))
 
     def _comfortable(self, towards) -> tuple[float, float]:
         """The point in the middle of the reach band, on the way from the
@@ -358,12 +375,11 @@ class StepRunner:
                 tops.append(hi[2])
         return max(tops, default=0.0)
 
-    def workspace(self) -> tuple[float, float, float, float]:
-        """Where the table may take an object: the scene's extent, a little grown."""
+    def workspace(self, grow: float = 0.05) -> tuple[float, float, float, float]:
+        """Where the table may take an object: the scene's extent, grown by ``grow``."""
         rects = []
         for n, b in self.bodies.items():
             rects.append(tuple(b.bounds) if b.shape == "region" else rect_of(self._aabb(n)))
-        grow = 0.05
         return (min(r[0] for r in rects) - grow, max(r[1] for r in rects) + grow,
                 min(r[2] for r in rects) - grow, max(r[3] for r in rects) + grow)
 
@@ -380,19 +396,35 @@ class StepRunner:
 _RELATION_WORDS = {"inside": "into", "on-surface": "on", "resting-on": "on", "on-table": "on"}
 
 
-def _turns(heading: float, oblong: bool) -> list[float]:
+def _turns(heading: float, oblong: bool, off_centre: bool = False) -> list[float]:
     """Hand turns to try when setting an object down: the two that square an
     oblong footprint with the x and y axes, then none and a quarter; the
     same turn (mod a half turn) once.  A footprint that is not oblong is
-    set down as held."""
+    set down as held, or, held off its centre, turned by quarters (the
+    hand then comes down on another side of it)."""
     if not oblong:
-        return [0.0]
+        return [0.0, math.pi / 2, math.pi, -math.pi / 2] if off_centre else [0.0]
     out: list[float] = []
     for t in (-heading, math.pi / 2 - heading, 0.0, math.pi / 2):
         t = (t + math.pi / 2) % math.pi - math.pi / 2
         if all(abs(math.sin(t - u)) > 0.02 for u in out):
             out.append(t)
     return out
+
+
+def _first_nonempty(*iterables):
+    """The items of the first of ``iterables`` that has any."""
+    for iterable in iterables:
+        items = iter(iterable)
+        first = next(items, None)
+        if first is not None:
+            yield first
+            yield from items
+            return
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 def _spread(spots, apart: float):
