@@ -28,6 +28,11 @@ from .reasons import Reason
 from .timing import timing
 
 
+class NoDomainFits(Owl2PddlError):
+    """Step 1 found no domain in the KB close enough to the instruction:
+    the system's answer for this input, not a fault of the run."""
+
+
 class Executor(Protocol):
     """Runs a plan (in a simulation or on a robot).  The outcome has ``ok``,
     ``reasons`` (stage "execute") and, optionally, ``observation``: a new
@@ -51,7 +56,7 @@ class Inputs:
 
 @dataclass(frozen=True)
 class Config:
-    kb: str
+    kb: str  # a KB file, or a SPARQL query endpoint URL
     vlm: Any  # a VlmBackend
     domain_id: Optional[str] = None  # None: select it from the instruction
     detector: Any = None  # a Detector, or None: no object check
@@ -62,6 +67,8 @@ class Config:
     check_gate: bool = True  # the consistency gate before compiling the domain
     threshold: Optional[float] = None
     executor: Optional[Executor] = None
+    kb_update: Optional[str] = None  # the endpoint's update URL (default: derived)
+    kb_timeout: Optional[float] = None  # seconds to wait for the endpoint
     graph: Any = field(default=None, compare=False)  # the KB already read, to skip reading it
     progress: Callable[[str], None] = field(default=lambda message: None, compare=False)
 
@@ -143,7 +150,8 @@ def generate_domain(state: RunState) -> bool:
     cfg = state.config
     if cfg.graph is None:
         cfg.progress(f"reading the knowledge base {cfg.kb}...")
-    graph = cfg.graph if cfg.graph is not None else open_kb(cfg.kb).read_all()
+    graph = cfg.graph if cfg.graph is not None else open_kb(
+        cfg.kb, update=cfg.kb_update, timeout=cfg.kb_timeout).read_all()
     kb_id = cfg.domain_id
     if kb_id is None:
         from .select import DEFAULT_THRESHOLD, select
@@ -154,7 +162,7 @@ def generate_domain(state: RunState) -> bool:
                                threshold=DEFAULT_THRESHOLD if cfg.threshold is None else cfg.threshold)
         if not selection.fits:
             best = selection.candidates[0] if selection.candidates else None
-            raise Owl2PddlError("no domain in the KB fits the instruction" + (
+            raise NoDomainFits("no domain in the KB fits the instruction" + (
                 f" (the closest, {best.kb_id}, scores {best.score:.3f}, below "
                 f"{selection.threshold:.3f}; name one with --domain)" if best else ""), cfg.kb)
         kb_id, state.selection_score = selection.best.kb_id, selection.best.score
@@ -221,9 +229,12 @@ def generate_problem(state: RunState) -> bool:
             state.reply = cfg.vlm.complete(request)
     except VlmError as exc:  # no answer this time: a failed attempt, not a crash
         state.reply, state.answered_prompt, state.check = None, None, None
+        details = {"backend": cfg.vlm.name}
+        if exc.transient:
+            details["transient"] = True
         return state.fail(Reason("extract", "no-answer",
                                  f"{cfg.vlm.name} gave no answer: {exc.message}",
-                                 exc.where or "", {"backend": cfg.vlm.name}))
+                                 exc.where or "", details))
     state.answered_prompt = state.prompt
     state.out.write(f"{state.attempt_dir}/reply.txt", state.reply)
     return True

@@ -6,7 +6,8 @@ code.  It is data, never a formatted string: ``message`` is the one sentence
 a person (or a model) reads; ``code`` is the stable id that tests and tools
 match on; ``details`` carries what the message was made from.
 
-Stages, in pipeline order: ``extract`` (no PDDL in the reply), ``parse``
+Stages, in pipeline order: ``select`` (no domain of the KB fits the
+instruction), ``extract`` (no PDDL in the reply), ``parse``
 (syntax), ``check`` (against the domain), ``detect`` (against what the
 detector saw), ``plan`` (no plan found, with reachability facts),
 ``validate`` (the plan failed UP's validator), ``execute`` (the simulation
@@ -17,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-STAGES = ("extract", "parse", "check", "detect", "plan", "validate", "execute")
+STAGES = ("select", "extract", "parse", "check", "detect", "plan", "validate", "execute")
 
 
 @dataclass(frozen=True)

@@ -6,8 +6,9 @@
 Writes per-item artefacts under ``OUT/items/<id>/`` and the table (rows
 domain x variant) as ``OUT/table.{md,csv,json,png}``; prints the Markdown
 table.  Rerunning the same command reuses finished items.  Exit 0 when every
-item has a result, 1 when some got no prediction (a model call failed;
-rerun to retry them), 2 on bad input.  Metrics: docs/metrics.md.
+item has a result, 1 when some could not be asked (the model was not
+reached; rerun to retry them), 2 on bad input.  A refusal (no domain fits,
+the model refuses, no reply parses) is a result: it scores 0.  Metrics: docs/metrics.md.
 """
 from __future__ import annotations
 
@@ -84,12 +85,13 @@ def run(args: argparse.Namespace) -> int:
     written = write_reports(result, args.output)
     sys.stdout.write(to_markdown(result))
     print(f"owl2pddl eval: {summary.scored} item(s) scored, {summary.reused} reused, "
-          f"{len(summary.failed)} without a prediction; wrote "
+          f"{len(summary.failed)} left for a rerun; wrote "
           + ", ".join(str(p) for p in written), file=sys.stderr)
     if summary.failed:
         item, why = summary.failed[0]
-        print(f"owl2pddl eval: {len(summary.failed)} item(s) got no prediction (first: {item}: "
-              f"{why}); rerun the same command to retry them", file=sys.stderr)
+        print(f"owl2pddl eval: {len(summary.failed)} item(s) could not be asked (first: {item}: "
+              f"{why}); they are not in the tables: rerun the same command to retry them",
+              file=sys.stderr)
         return 1
     return 0
 

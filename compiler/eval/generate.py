@@ -9,7 +9,13 @@ The contract asked of the pipeline, in one call::
 
 where ``outcome`` has ``problem_text`` (the last problem the pipeline
 produced, ``None`` when it produced none), optionally ``domain_text`` (the
-domain it used) and ``reasons`` (structured reasons, stage order).  The
+domain it used) and ``reasons`` (structured reasons, stage order).
+
+What counts as the system's answer, and what does not: a domain selection
+that refuses the instruction, a model that refuses or answers nonsense,
+every attempt spent on bad replies -- all are predictions of nothing and
+score 0.  A model that could not be reached (``transient`` transport
+failures, every attempt) gives no result, so the next run asks again.  The
 pipeline writes its artefacts (prompts, replies, attempts) under
 ``out_dir``.  Nothing else of the pipeline is used here, so wiring it means
 changing this module only.
@@ -32,9 +38,22 @@ def generate(item: SuiteItem, vlm: str, out_dir: Path, *, select: bool = False,
     """Run the pipeline on ``item`` with the VLM backend ``vlm``; with
     ``select`` it picks the domain from the instruction (step 1), else it is
     given the item's domain."""
+    from ..pipeline import NoDomainFits
+    from ..reasons import Reason
+    from ..vlm.base import VlmError
+
     run_item = _run_item()
-    outcome = run_item(item.dir, vlm=vlm, out_dir=out_dir,
-                       domain_id=None if select else item.domain, **options)
+    try:
+        outcome = run_item(item.dir, vlm=vlm, out_dir=out_dir,
+                           domain_id=None if select else item.domain, **options)
+    except NoDomainFits as exc:  # the system's answer: no domain, so no problem (scores 0)
+        return Prediction(None, source=str(out_dir), reasons=(
+            Reason("select", "no-domain-fits", exc.message, where=exc.where or ""),))
+    if getattr(outcome, "problem_text", None) is None:
+        transient = [r for r in getattr(outcome, "reasons", ()) or ()
+                     if (r.details or {}).get("transient")]
+        if transient:  # the model could not be reached: try the item again on the next run
+            raise VlmError(transient[-1].message, transient[-1].where or None, transient=True)
     return Prediction(
         problem_text=getattr(outcome, "problem_text", None),
         domain_text=getattr(outcome, "domain_text", None),

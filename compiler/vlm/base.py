@@ -27,7 +27,17 @@ ENTRY_POINT_GROUP = "owl2pddl.vlm"
 
 
 class VlmError(Owl2PddlError):
-    """The model could not be asked, or did not answer in its wire format."""
+    """The model could not be asked, or did not answer in its wire format.
+
+    ``transient`` marks a failure of the transport that asking again later
+    may mend (no answer within the timeout, connection lost, 5xx or 429
+    after every retry): the evaluation retries such an item on its next
+    run instead of scoring the model 0.  Everything else (a refusal, a 4xx,
+    an answer that is not the wire format) is the model's answer."""
+
+    def __init__(self, message: str, where: Optional[str] = None, *, transient: bool = False):
+        super().__init__(message, where)
+        self.transient = transient
 
 
 @dataclass(frozen=True)

@@ -309,7 +309,7 @@ def post_json(url: str, body: Mapping[str, Any], headers: Mapping[str, str],
         except _Retryable as failure:
             if attempt + 1 == attempts:
                 raise VlmError(f"{failure.message} (gave up after {attempts} attempt"
-                               f"{'s' if attempts > 1 else ''})", place) from None
+                               f"{'s' if attempts > 1 else ''})", place, transient=True) from None
             wait = settings.backoff(attempt) if failure.wait is None else failure.wait
             log.warning("%s: %s; retry %d/%d in %.2f s", place, failure.message, attempt + 1,
                         settings.max_retries, wait)
@@ -396,7 +396,8 @@ def _asked_wait(answer: _Answer, place: str, settings: HttpSettings, secrets: tu
     wait = retry_after_seconds(answer.headers.get("Retry-After"))
     if wait is not None and wait > settings.max_wait:
         raise VlmError(f"{_status_line(answer, secrets)}; the server asks to retry after "
-                       f"{wait:g} s, longer than max_wait={settings.max_wait:g} s", place)
+                       f"{wait:g} s, longer than max_wait={settings.max_wait:g} s", place,
+                       transient=True)
     return wait
 
 
