@@ -21,6 +21,7 @@ import sys
 from pathlib import Path
 from typing import Optional, Sequence
 
+from .commands._common import add_endpoint_options as _endpoint_options
 from .inputs import DEFAULT_MAX_BYTES
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_NEEDS_HELP = 0, 1, 2, 3, 4
@@ -182,26 +183,6 @@ def _selection_options(p: argparse.ArgumentParser, *, top: bool) -> None:
                        help="how many domains to list, best first (default 3)")
     else:
         p.set_defaults(top=1)
-
-
-def _endpoint_options(p: argparse.ArgumentParser) -> None:
-    """--kb-update and --kb-timeout: how to reach a KB behind a SPARQL endpoint."""
-    p.add_argument("--kb-update", metavar="URL",
-                   help="the SPARQL update endpoint of the KB (default: derived from the query URL, "
-                        ".../query -> .../update, .../repositories/R -> .../repositories/R/statements)")
-    p.add_argument("--kb-timeout", type=_seconds, metavar="SECONDS",
-                   help="how long to wait for the SPARQL endpoint: to connect, and for each answer "
-                        "(default 10; a KB file ignores it)")
-
-
-def _seconds(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, not {text!r}") from None
-    if not value > 0 or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, not {text}")
-    return value
 
 
 def _open_kb(args: argparse.Namespace, location: str):

@@ -31,6 +31,8 @@ from oxigraph_server import clean_endpoint, free_port, oxigraph_server  # noqa: 
 from test_kb_roundtrip import BLOCKS, KITCHEN, KITCHEN_PROBLEM, KITCHEN_PROBLEM_2
 
 EXAMPLE = REPO / "examples" / "blocksworld"
+#: Any PNG will do for `problem --image`: the KB is read before anything is asked.
+PIXEL = REPO / "examples" / "eval-offline" / "given" / "table.png"
 QUICK = Options(check=False)
 
 
@@ -428,6 +430,10 @@ def test_the_cli_takes_the_update_endpoint_and_timeout_it_is_given(clean_endpoin
     assert capsys.readouterr().out == write_domain(domain) + "\n" + write_problem(problems[0])
     assert main(["lint", "--no-reason", "--kb-timeout", "5", clean_endpoint]) == 0
     assert capsys.readouterr().out.startswith("0 error(s), 0 warning(s) in SHACL shapes on 1 domain(s)")
+    # The pipeline commands read the same KB through the same options.
+    assert main(["prompt", "--instruction", "stack the blocks", "--kb", clean_endpoint,
+                 "--kb-timeout", "5", "--domain", "blocksworld", "--no-check"]) == 0
+    assert "(:action pick-up" in capsys.readouterr().out
     assert main(["compile", "--kb", str(tmp_path / "kb.ttl"), "--kb-update", f"{base}/update",
                  "--domain", "blocksworld"]) == 2
     assert "an update endpoint goes with a SPARQL endpoint, not a KB file" in capsys.readouterr().err
@@ -438,6 +444,11 @@ COMMANDS = {  # each command that opens a KB, with the rest of its arguments
     "compile": lambda kb: ["compile", "--kb", kb, "--domain", "blocksworld"],
     "select": lambda kb: ["select", "stack the blocks", "--kb", kb],
     "lint": lambda kb: ["lint", kb],
+    "prompt": lambda kb: ["prompt", "--instruction", "stack the blocks", "--kb", kb,
+                          "--domain", "blocksworld", "--no-check"],
+    "problem": lambda kb: ["problem", "--image", str(PIXEL), "--instruction", "stack the blocks",
+                           "--kb", kb, "--domain", "blocksworld", "--no-check", "--quiet",
+                           "--detector", "none"],
 }
 
 

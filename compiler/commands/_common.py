@@ -17,6 +17,27 @@ def add_kb_options(p: argparse.ArgumentParser) -> None:
                    help="the least selection score a domain needs when --domain is not given")
     p.add_argument("--no-check", action="store_true",
                    help="skip the consistency gate (SHACL shapes and HermiT) on the domain")
+    add_endpoint_options(p)
+
+
+def add_endpoint_options(p: argparse.ArgumentParser) -> None:
+    """--kb-update and --kb-timeout: how to reach a KB behind a SPARQL endpoint."""
+    p.add_argument("--kb-update", metavar="URL",
+                   help="the SPARQL update endpoint of the KB (default: derived from the query URL, "
+                        ".../query -> .../update, .../repositories/R -> .../repositories/R/statements)")
+    p.add_argument("--kb-timeout", type=_seconds, metavar="SECONDS",
+                   help="how long to wait for the SPARQL endpoint: to connect, and for each answer "
+                        "(default 10; a KB file ignores it)")
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, not {text!r}") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number of seconds, not {text}")
+    return value
 
 
 def add_vlm_options(p: argparse.ArgumentParser) -> None:

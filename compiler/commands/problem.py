@@ -45,6 +45,7 @@ def _state(args, inputs, executor=None):
     from ._common import detector
 
     config = Config(kb_location(args), vlm_backend(args), domain_id=args.domain, detector=detector(args),
+                    kb_update=args.kb_update, kb_timeout=args.kb_timeout,
                     planner=getattr(args, "planner", None),
                     plan_timeout=getattr(args, "plan_timeout", 60.0), budget=args.budget,
                     template_dir=args.template_dir, check_gate=not args.no_check,

@@ -32,7 +32,8 @@ def run(args) -> int:
     from ._common import kb_location
 
     with tempfile.TemporaryDirectory(prefix="owl2pddl-prompt-") as tmp:
-        state = RunState(Config(kb_location(args), vlm=None, domain_id=args.domain,
+        state = RunState(Config(kb_location(args), vlm=None, kb_update=args.kb_update,
+                                kb_timeout=args.kb_timeout, domain_id=args.domain,
                                 template_dir=args.template_dir, check_gate=not args.no_check,
                                 threshold=args.threshold),
                          Inputs(args.instruction), Artefacts(tmp))
