@@ -34,9 +34,13 @@ def _options(args: argparse.Namespace):
     return Options(max_input_bytes=args.max_input_bytes, check=not getattr(args, "no_check", False))
 
 
-def _glosses(path: Optional[str]):
+def _annotations(path: Optional[str]) -> tuple[Optional[dict], Optional[dict]]:
+    """(glosses, grounding) from ``--glosses FILE.json``: a bare
+    ``{kind: {name: text}}`` table of glosses, or a meta.json that holds
+    them under "glosses" and the predicates' geometric grounding under
+    "grounding" (what the offline backend reads)."""
     if path is None:
-        return None
+        return None, None
     import json
 
     from .driver import read_text
@@ -46,15 +50,26 @@ def _glosses(path: Optional[str]):
         doc = json.loads(read_text(path))
     except ValueError as exc:
         raise Owl2PddlError(f"not valid JSON: {exc}", path) from None
-    return doc.get("glosses", doc) if isinstance(doc, dict) else doc
+    if not isinstance(doc, dict):
+        raise Owl2PddlError("expected a JSON object: {kind: {name: text}}, or a meta.json with "
+                            "'glosses' (and 'grounding')", path)
+    if "glosses" not in doc and "grounding" not in doc:
+        return doc, None
+    grounding = doc.get("grounding")
+    if grounding is not None and not (isinstance(grounding, dict)
+                                      and all(isinstance(v, str) for v in grounding.values())):
+        raise Owl2PddlError("'grounding' must map predicate names to relation names "
+                            "(e.g. {\"on\": \"resting-on\"})", path)
+    return doc.get("glosses"), grounding
 
 
 def _cmd_import(args: argparse.Namespace) -> int:
     from .driver import import_pddl
 
+    glosses, grounding = _annotations(args.glosses)
     report = import_pddl(_open_kb(args, args.kb), args.domain_file, args.problem_files,
                          kb_id=args.as_id, description=args.description, replace=args.replace,
-                         glosses=_glosses(args.glosses), options=_options(args))
+                         glosses=glosses, grounding=grounding, options=_options(args))
     problems = f" with {len(report.problems)} problem(s)" if report.problems else ""
     print(f"imported {report.kb_id}{problems} into {args.kb} ({report.triples} triples)")
     return EXIT_OK
@@ -227,8 +242,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--replace", action="store_true", help="overwrite a domain already stored under ID")
     p.add_argument("--glosses", metavar="FILE.json",
                    help="plain-word glosses to store as rdfs:comment: {kind: {name: text}} for "
-                        "kinds types, predicates, functions, constants, actions (or a meta.json "
-                        "holding them under 'glosses')")
+                        "kinds types, predicates, functions, constants, actions; or a meta.json "
+                        "holding them under 'glosses' and the predicates' geometric grounding "
+                        "(what the offline backend reads) under 'grounding'")
     p.set_defaults(run=_cmd_import)
 
     p = sub.add_parser("compile", help="write PDDL for a domain (and a problem) stored in a KB")

@@ -76,16 +76,18 @@ def read_pddl(domain_file: str, problem_files: Sequence[str] = (),
 
 def import_pddl(kb_path: str, domain_file: str, problem_files: Sequence[str] = (), *,
                 kb_id: Optional[str] = None, description: Optional[str] = None,
-                replace: bool = False, glosses=None, options: Options = DEFAULTS) -> ImportReport:
+                replace: bool = False, glosses=None, grounding=None,
+                options: Options = DEFAULTS) -> ImportReport:
     """Store a domain (and problems) read from PDDL files in a KB file."""
     domain, problems = read_pddl(domain_file, problem_files, options)
     return import_ir(kb_path, domain, problems, kb_id=kb_id, description=description,
-                     replace=replace, glosses=glosses, options=options)
+                     replace=replace, glosses=glosses, grounding=grounding, options=options)
 
 
 def import_ir(kb_path: str, domain: ir.Domain, problems: Sequence[ir.Problem] = (), *,
               kb_id: Optional[str] = None, description: Optional[str] = None,
-              replace: bool = False, glosses=None, options: Options = DEFAULTS) -> ImportReport:
+              replace: bool = False, glosses=None, grounding=None,
+                options: Options = DEFAULTS) -> ImportReport:
     """Store IR in the KB file at ``kb_path`` (created if missing).  The
     file is replaced atomically, so a failure leaves it as it was."""
     from .kb.backend import open_kb
@@ -93,7 +95,7 @@ def import_ir(kb_path: str, domain: ir.Domain, problems: Sequence[ir.Problem] = 
     kb_id = kb_id or domain.name
     kb = open_kb(kb_path, max_bytes=options.max_input_bytes)
     triples = kb.import_domain(kb_id, domain, problems, description=description,
-                               replace=replace, glosses=glosses)
+                               replace=replace, glosses=glosses, grounding=grounding)
     return ImportReport(kb_id, tuple(p.name for p in problems), triples)
 
 

@@ -53,3 +53,29 @@ def test_a_gloss_for_an_undeclared_name_is_refused(tmp_path, capsys):
     assert capsys.readouterr().err == ("blocksworld:glosses: error: gloss for undeclared "
                                        "predicate 'levitating'\n")
     assert not (tmp_path / "kb.ttl").exists()
+
+
+@pytest.mark.parametrize("kb_id", ["blocksworld", "hanoi", "object-arrangement"])
+def test_import_of_a_meta_json_stores_its_grounding_as_the_bundle_does(tmp_path, kb_id, bundled):
+    """A user KB built with `import --glosses meta.json` perceives scenes as
+    the bundled one does: the same o2p:groundedBy on the same predicates."""
+    from owl2pddl.kb.grounding import read_grounding
+
+    src = domain_sources() / kb_id
+    kb = tmp_path / "kb.ttl"
+    assert main(["import", str(src / "domain.pddl"), "--kb", str(kb), "--as", kb_id,
+                 "--glosses", str(src / "meta.json")]) == 0
+    mine = load_kb(kb)
+    assert read_grounding(mine, kb_id) == read_grounding(bundled, kb_id) != {}
+    assert read_glosses(mine, kb_id) == read_glosses(bundled, kb_id)
+
+
+def test_a_grounding_by_an_unknown_relation_is_refused(tmp_path, capsys):
+    src = domain_sources() / "blocksworld"
+    meta = tmp_path / "meta.json"
+    meta.write_text(json.dumps({"glosses": {}, "grounding": {"on": "levitating-above"}}))
+    code = main(["import", str(src / "domain.pddl"), "--kb", str(tmp_path / "kb.ttl"),
+                 "--glosses", str(meta)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "levitating-above" in err, err
+    assert not (tmp_path / "kb.ttl").exists()

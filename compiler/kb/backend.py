@@ -55,7 +55,7 @@ class KnowledgeBase(Protocol):
 
     def import_domain(self, kb_id: str, domain: "ir.Domain", problems: Sequence["ir.Problem"] = (),
                       description: Optional[str] = None, replace: bool = False,
-                      glosses: Optional[Mapping] = None) -> int:
+                      glosses: Optional[Mapping] = None, grounding: Optional[Mapping] = None) -> int:
         """Store ``domain`` and ``problems`` (and ``glosses``) under ``kb_id``
         (``store.import_into`` rules: an id in use is refused unless
         ``replace``); all or nothing.
@@ -135,14 +135,15 @@ class FileKB:
 
     def import_domain(self, kb_id: str, domain: "ir.Domain", problems: Sequence["ir.Problem"] = (),
                       description: Optional[str] = None, replace: bool = False,
-                      glosses: Optional[Mapping] = None) -> int:
+                      glosses: Optional[Mapping] = None, grounding: Optional[Mapping] = None) -> int:
         from . import store
 
         with timing("load kb"):
             graph = self.read_all()
         with timing("populate"):
             graph = store.import_into(graph, kb_id, domain, problems, description=description,
-                                      replace=replace, glosses=glosses)
+                                      replace=replace, glosses=glosses,
+                                      grounding=grounding)
         with timing("save kb"):
             store.save_kb(graph, self.path)
         return len(graph)

@@ -33,7 +33,6 @@ def domain_sources() -> Path:
 def build_bundled_kb(sources: Path | None = None) -> Graph:
     """Import every ``sources/<id>/`` folder, in id order, into a new KB."""
     from ..driver import read_pddl
-    from .grounding import grounding_triples
     from .store import import_into, new_kb
 
     sources = sources or domain_sources()
@@ -43,9 +42,7 @@ def build_bundled_kb(sources: Path | None = None) -> Graph:
         problems = sorted(folder.glob("p*.pddl"))
         domain, parsed = read_pddl(str(folder / "domain.pddl"), [str(p) for p in problems])
         graph = import_into(graph, meta["id"], domain, parsed, description=meta["description"],
-                            glosses=meta.get("glosses"))
-        graph.addN((*t, graph) for t in grounding_triples(graph, meta["id"],
-                                                          meta.get("grounding", {})))
+                            glosses=meta.get("glosses"), grounding=meta.get("grounding"))
     return graph
 
 

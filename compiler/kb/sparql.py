@@ -312,10 +312,11 @@ class SparqlKB:
 
     def import_domain(self, kb_id: str, domain: ir.Domain, problems: Sequence[ir.Problem] = (),
                       description: Optional[str] = None, replace: bool = False,
-                      glosses: Optional[Mapping] = None) -> int:
+                      glosses: Optional[Mapping] = None, grounding: Optional[Mapping] = None) -> int:
         probe = self.endpoint.construct(probe_query(kb_id))
         new = store.import_into(probe, kb_id, domain, problems, description=description,
-                                replace=replace, glosses=glosses)
+                                replace=replace, glosses=glosses,
+                                      grounding=grounding)
         steps = [delete_update(kb_id)] if len(probe) else []
         self.endpoint.update(" ;\n".join(steps + [insert_data(new)]))
         return self.size()

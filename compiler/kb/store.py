@@ -31,6 +31,7 @@ from ..fsutil import atomic_write_bytes
 from ..inputs import DEFAULT_MAX_BYTES, check_xml_entities, read_limited
 from .extract import list_problems
 from .glosses import gloss_triples
+from .grounding import grounding_triples
 from .index import GraphIndex
 from .iri import check_kb_id, domain_iri, domain_prefix, problem_iri, under
 from .populate import domain_triples, problem_triples
@@ -132,9 +133,12 @@ def holds_domain(graph: Graph, kb_id: str) -> bool:
 
 def import_into(graph: Graph, kb_id: str, domain: ir.Domain,
                 problems: Iterable[ir.Problem] = (), description: Optional[str] = None,
-                replace: bool = False, glosses: Optional[Mapping] = None) -> Graph:
+                replace: bool = False, glosses: Optional[Mapping] = None,
+                grounding: Optional[Mapping] = None) -> Graph:
     """A new graph: ``graph`` plus ``domain`` and ``problems`` under
-    ``kb_id``, with ``glosses`` (``{kind: {name: text}}``) as rdfs:comment.
+    ``kb_id``, with ``glosses`` (``{kind: {name: text}}``) as rdfs:comment
+    and ``grounding`` (``{predicate: relation}``, see ``kb.grounding``) as
+    o2p:groundedBy.
     An id already in use is refused unless ``replace``, which first removes
     the old domain with all its problems."""
     check_kb_id(kb_id)
@@ -150,6 +154,8 @@ def import_into(graph: Graph, kb_id: str, domain: ir.Domain,
         triples.append((problem_iri(kb_id, problem.name), V.hasPosition, Literal(position)))
     out = _copy(graph, without=domain_prefix(kb_id) if occupied else None, extra=triples)
     for triple in gloss_triples(out, kb_id, glosses or {}):
+        out.add(triple)
+    for triple in grounding_triples(out, kb_id, grounding or {}):
         out.add(triple)
     return out
 
