@@ -465,7 +465,9 @@ def _one_line_error(capsys, command: str, argv: list) -> str:
 
 
 @pytest.mark.parametrize("command", COMMANDS)
-def test_an_endpoint_that_refuses_connections_is_one_line_and_exit_2(command, capsys):
+def test_an_endpoint_that_refuses_connections_is_one_line_and_exit_2(command, capsys, tmp_path,
+                                                                    monkeypatch):
+    monkeypatch.chdir(tmp_path)  # `problem` writes its artefacts under ./owl2pddl-out
     url = f"http://127.0.0.1:{free_port()}/query"
     line = _one_line_error(capsys, command, COMMANDS[command](url) + ["--kb-timeout", "5"])
     assert line.startswith(f"{url}: error: ")
@@ -473,7 +475,9 @@ def test_an_endpoint_that_refuses_connections_is_one_line_and_exit_2(command, ca
 
 
 @pytest.mark.parametrize("command", COMMANDS)
-def test_an_endpoint_that_never_answers_times_out_after_kb_timeout(command, silent_server, capsys):
+def test_an_endpoint_that_never_answers_times_out_after_kb_timeout(command, silent_server, capsys,
+                                                                   tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     line = _one_line_error(capsys, command, COMMANDS[command](silent_server) + ["--kb-timeout", "0.5"])
     assert line.startswith(f"{silent_server}: error: ")
     assert line.endswith("cannot query the SPARQL endpoint: no answer within 0.5 s (timed out)")
