@@ -11,7 +11,9 @@ description is left out on purpose: the embedding already reads it.
                      / sum(idf(t) for t in words(q))
 
 over the distinct content words of ``q`` (stop words dropped, lightly
-stemmed), with the BM25 idf over the KB's domains,
+stemmed, a colour name read as the word ``colour`` too: "the azure block"
+asks for a domain whose objects are told apart by colour, whichever hue
+it names), with the BM25 idf over the KB's domains,
 ``idf(t) = ln(1 + (N - df(t) + 0.5) / (df(t) + 0.5))``; a word no domain
 uses counts with ``df = 0`` and so dilutes every domain alike.  Coverage
 lies in [0, 1]: 0 when no content word is the domain's, 1 when every one
@@ -49,6 +51,16 @@ whom whose why will with within without would yes yet you your yours yourself yo
 
 _WORD = re.compile(r"[a-z]+")
 
+# English colour terms (the basic ones and the common names of hues, as in
+# a paint chart), read as the concept ``colour``.  Those with another
+# everyday reading (a fruit, a herb, a metal) keep their own word too.
+COLOURS = frozenset("""
+red green blue yellow black white grey gray brown purple pink cyan magenta azure teal turquoise
+navy violet indigo crimson scarlet maroon beige tan khaki ivory aqua fuchsia lavender
+""".split())
+COLOURS_TOO = frozenset("orange lime mint olive lemon peach plum gold silver bronze cream".split())
+COLOUR = "colour"
+
 
 def stem(word: str) -> str:
     """A light suffix stripper, enough to match ``boxes``/``box``,
@@ -76,8 +88,19 @@ def stem(word: str) -> str:
 
 
 def words(text: str) -> list[str]:
-    """The content words of ``text``, lower-cased and stemmed, in order."""
-    return [stem(w) for w in _WORD.findall(text.lower()) if len(w) > 1 and w not in STOPWORDS]
+    """The content words of ``text``, lower-cased and stemmed, in order; a
+    colour name as ``colour`` (and, if it has another reading, as itself)."""
+    out = []
+    for w in _WORD.findall(text.lower()):
+        if len(w) <= 1 or w in STOPWORDS:
+            continue
+        if w in COLOURS or w == "color" or w == "colors":
+            out.append(COLOUR)
+            continue
+        if w in COLOURS_TOO:
+            out.append(COLOUR)
+        out.append(stem(w))
+    return out
 
 
 def domain_vocabulary(graph: Graph, kb_id: str) -> frozenset[str]:

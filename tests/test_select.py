@@ -163,6 +163,12 @@ def test_words_drop_stop_words_and_punctuation():
     assert words("Could you put ALL the apples into the bowl, please?") == ["put", stem("apples"), "bowl"]
 
 
+def test_a_colour_name_reads_as_colour_and_keeps_its_other_reading():
+    assert words("the azure block on the Magenta one") == ["colour", "block", "colour"]
+    assert words("put the orange in the bowl") == ["put", "colour", stem("orange"), "bowl"]
+    assert words("coloured colors") == ["colour", "colour"]
+
+
 def test_vocabulary_holds_the_type_hierarchy_names_and_glosses(bundled):
     vocabulary = domain_vocabulary(bundled, "object-arrangement")
     for word in ("apple", "fruit", "bowl", "basket", "cutlery", "take"):
@@ -392,6 +398,19 @@ def test_bundled_top1(model, cache_dir, bundled, part):
     top1, top3, misses = accuracy(Selector(bundled, model=model, cache_dir=cache_dir), part)
     assert top1 >= 0.90, "\n".join(misses)
     assert top3 >= 0.97, "\n".join(misses)
+
+
+@pytest.mark.parametrize("instruction", [
+    "build a tower with lime on top of blue on top of red",
+    "make a tower of cyan, red, azure and blue from the bottom up",
+    "place the azure block onto the mint block",
+    "stack the blocks so that mint is on magenta and magenta is on cyan",
+])
+def test_towers_of_coloured_blocks_are_blocksworld(model, cache_dir, bundled, instruction):
+    """The scene generator's wordings: a tower named by its colours is a
+    tower of blocks (told apart by colour), not the Tower of Hanoi."""
+    selection = Selector(bundled, model=model, cache_dir=cache_dir).select(instruction, top=2)
+    assert selection.best is not None and selection.best.kb_id == "blocksworld", selection.candidates
 
 
 def test_hybrid_beats_pure_embeddings_on_the_held_half(model, cache_dir, bundled):
