@@ -33,7 +33,6 @@ From Python, ``sleep=`` also takes the function that waits between retries.
 from __future__ import annotations
 
 import base64
-import os
 import re
 import time
 import urllib.parse
@@ -41,15 +40,14 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Optional
 
 from .base import VlmError, VlmRequest
-from .http import (OPTION_NAMES, HttpSettings, Secret, check_base_url, parse_float, parse_int,
-                   parse_optional, post_json, public_url, reject_unknown, take_settings)
+from .http import (CHAT_OPTIONS, OPTION_NAMES, HttpSettings, Secret, chat_options, post_json,
+                   public_url, reject_unknown)
 
 NAME = "gemini"
 DEFAULT_BASE_URL = "https://generativelanguage.googleapis.com"
 STOPPED = frozenset({"SAFETY", "RECITATION", "BLOCKLIST", "PROHIBITED_CONTENT", "SPII",
                      "IMAGE_SAFETY"})
-_OPTIONS = ("model", "base_url", "api_key", "api_version", "temperature", "max_tokens", "seed",
-            "sleep") + OPTION_NAMES
+_OPTIONS = CHAT_OPTIONS + ("api_version",) + OPTION_NAMES
 _VERSION = re.compile(r"v\d+(alpha|beta)?\d*")
 
 
@@ -143,31 +141,16 @@ def _hint(status: int) -> str:
 
 def make_backend(**options: Any) -> GeminiBackend:
     """The ``gemini`` backend from options (see the module docstring)."""
-    where = NAME
-    reject_unknown(options, _OPTIONS, where)
-    options = dict(options)
-    settings = take_settings(options, where)
-    model = options.get("model") or os.environ.get("OWL2PDDL_GEMINI_MODEL") \
-        or os.environ.get("OWL2PDDL_VLM_MODEL")
-    if not model:
-        raise VlmError("no model named: pass model=NAME (--vlm-option model=NAME) or set "
-                       "OWL2PDDL_VLM_MODEL", where)
-    base_url = check_base_url(options.get("base_url") or os.environ.get("OWL2PDDL_GEMINI_BASE_URL")
-                              or DEFAULT_BASE_URL, "base_url", where)
-    version = str(options.get("api_version") or "v1beta")
+    reject_unknown(options, _OPTIONS, NAME)
+    common = chat_options(
+        {k: v for k, v in options.items() if k != "api_version"}, NAME,
+        model_env="OWL2PDDL_GEMINI_MODEL", base_url_env="OWL2PDDL_GEMINI_BASE_URL",
+        default_base_url=DEFAULT_BASE_URL, key_env=("GEMINI_API_KEY", "GOOGLE_API_KEY"),
+        no_key="no API key for Gemini: set GEMINI_API_KEY or pass api_key=")
+    base_url, version = common.pop("base_url"), str(options.get("api_version") or "v1beta")
     path_end = urllib.parse.urlsplit(base_url).path.rpartition("/")[2]
     if _VERSION.fullmatch(path_end) and "api_version" not in options:
         base_url, version = base_url[: -len(path_end) - 1], path_end  # written as .../v1beta
     if not _VERSION.fullmatch(version):
-        raise VlmError(f"option api_version={version!r} is not an API version like v1beta", where)
-    key = options.get("api_key") or os.environ.get("GEMINI_API_KEY") \
-        or os.environ.get("GOOGLE_API_KEY") or None
-    if key is None and base_url == DEFAULT_BASE_URL:
-        raise VlmError("no API key for Gemini: set GEMINI_API_KEY or pass api_key=", where)
-    return GeminiBackend(
-        model=str(model), api_key=Secret(str(key)) if key else None, base_url=base_url,
-        api_version=version,
-        temperature=parse_optional(options.get("temperature", 0.0), parse_float, "temperature", where),
-        max_tokens=parse_optional(options.get("max_tokens"), parse_int, "max_tokens", where),
-        seed=parse_optional(options.get("seed"), parse_int, "seed", where),
-        settings=settings, sleep=options.get("sleep") if options.get("sleep") is not None else time.sleep)
+        raise VlmError(f"option api_version={version!r} is not an API version like v1beta", NAME)
+    return GeminiBackend(base_url=base_url, api_version=version, **common)

@@ -119,6 +119,41 @@ def take_settings(options: MutableMapping[str, Any], where: str) -> HttpSettings
 
 # --- option parsing (options arrive as strings from --vlm-option KEY=VALUE) ---
 
+#: The options every chat backend takes besides the HTTP ones.
+CHAT_OPTIONS = ("model", "base_url", "api_key", "temperature", "max_tokens", "seed", "sleep")
+
+
+def chat_options(options: Mapping[str, Any], where: str, *, model_env: str,
+                 base_url_env: str, default_base_url: str, key_env: Iterable[str],
+                 no_key: str) -> dict[str, Any]:
+    """The options a chat backend shares, read and checked: ``model``
+    (option, ``model_env``, then ``OWL2PDDL_VLM_MODEL``), ``base_url``
+    (option, ``base_url_env``, then ``default_base_url``), ``api_key``
+    (option, then the first of ``key_env`` set; required only for the
+    vendor's own URL, where ``no_key`` is the error), the sampling options
+    and the HTTP settings.  Keyword arguments for the backend's class."""
+    import os
+
+    options = dict(options)
+    settings = take_settings(options, where)
+    model = options.get("model") or os.environ.get(model_env) or os.environ.get("OWL2PDDL_VLM_MODEL")
+    if not model:
+        raise VlmError("no model named: pass model=NAME (--vlm-option model=NAME) or set "
+                       "OWL2PDDL_VLM_MODEL", where)
+    base_url = check_base_url(options.get("base_url") or os.environ.get(base_url_env)
+                              or default_base_url, "base_url", where)
+    key = options.get("api_key") or next((os.environ[k] for k in key_env if os.environ.get(k)), None)
+    if key is None and base_url == default_base_url:
+        raise VlmError(no_key, where)
+    sleep = options.get("sleep")
+    return {
+        "model": str(model), "base_url": base_url, "api_key": Secret(str(key)) if key else None,
+        "temperature": parse_optional(options.get("temperature", 0.0), parse_float, "temperature", where),
+        "max_tokens": parse_optional(options.get("max_tokens"), parse_int, "max_tokens", where),
+        "seed": parse_optional(options.get("seed"), parse_int, "seed", where),
+        "settings": settings, "sleep": sleep if sleep is not None else time.sleep}
+
+
 def parse_float(value: Any, name: str, where: str, positive: bool = False) -> float:
     try:
         number = float(value)

@@ -41,19 +41,17 @@ from __future__ import annotations
 
 import base64
 import json
-import os
 import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Optional
 
 from .base import VlmError, VlmRequest
-from .http import (OPTION_NAMES, HttpSettings, Secret, check_base_url, parse_float, parse_int,
-                   parse_optional, post_json, public_url, reject_unknown, server_message,
-                   take_settings)
+from .http import (CHAT_OPTIONS, OPTION_NAMES, HttpSettings, Secret, chat_options, post_json,
+                   public_url, reject_unknown, server_message)
 
 NAME = "openai"
 DEFAULT_BASE_URL = "https://api.openai.com/v1"
-_OPTIONS = ("model", "base_url", "api_key", "temperature", "max_tokens", "seed", "sleep") + OPTION_NAMES
+_OPTIONS = CHAT_OPTIONS + OPTION_NAMES
 
 
 @dataclass(frozen=True)
@@ -135,23 +133,8 @@ def _hint(status: int) -> str:
 
 def make_backend(**options: Any) -> OpenAIBackend:
     """The ``openai`` backend from options (see the module docstring)."""
-    where = NAME
-    reject_unknown(options, _OPTIONS, where)
-    options = dict(options)
-    settings = take_settings(options, where)
-    model = options.get("model") or os.environ.get("OWL2PDDL_OPENAI_MODEL") \
-        or os.environ.get("OWL2PDDL_VLM_MODEL")
-    if not model:
-        raise VlmError("no model named: pass model=NAME (--vlm-option model=NAME) or set "
-                       "OWL2PDDL_VLM_MODEL", where)
-    base_url = check_base_url(options.get("base_url") or os.environ.get("OPENAI_BASE_URL")
-                              or DEFAULT_BASE_URL, "base_url", where)
-    key = options.get("api_key") or os.environ.get("OPENAI_API_KEY") or None
-    if key is None and base_url == DEFAULT_BASE_URL:
-        raise VlmError("no API key for api.openai.com: set OPENAI_API_KEY or pass api_key=", where)
-    return OpenAIBackend(
-        model=str(model), base_url=base_url, api_key=Secret(str(key)) if key else None,
-        temperature=parse_optional(options.get("temperature", 0.0), parse_float, "temperature", where),
-        max_tokens=parse_optional(options.get("max_tokens"), parse_int, "max_tokens", where),
-        seed=parse_optional(options.get("seed"), parse_int, "seed", where),
-        settings=settings, sleep=options.get("sleep") if options.get("sleep") is not None else time.sleep)
+    reject_unknown(options, _OPTIONS, NAME)
+    return OpenAIBackend(**chat_options(
+        options, NAME, model_env="OWL2PDDL_OPENAI_MODEL", base_url_env="OPENAI_BASE_URL",
+        default_base_url=DEFAULT_BASE_URL, key_env=("OPENAI_API_KEY",),
+        no_key="no API key for api.openai.com: set OPENAI_API_KEY or pass api_key="))
