@@ -28,24 +28,12 @@ MAX_CALLS = 12
 Solvable = Callable[[ir.Problem], Optional[bool]]
 
 
-def conjuncts(goal: Optional[ir.Formula]) -> list[ir.Formula]:
-    """The top-level conjuncts of a goal, in order (iteratively)."""
-    out, stack = [], [goal] if goal is not None else []
-    while stack:
-        f = stack.pop()
-        if isinstance(f, ir.And):
-            stack.extend(reversed(f.args))
-        else:
-            out.append(f)
-    return out
-
-
 def find_conflicts(problem: ir.Problem, solvable: Solvable, *,
                    max_calls: int = MAX_CALLS) -> tuple[Reason, ...]:
     """Goal conjuncts that are unsolvable alone (``unreachable-goal``), else
     pairs that are unsolvable together (``conflicting-goals``); empty when
     no call within ``max_calls`` shows one."""
-    parts = conjuncts(problem.goal)
+    parts = ir.conjuncts(problem.goal)
     if len(parts) < 2:
         return ()
     calls = 0

@@ -407,3 +407,17 @@ NODE_CLASSES = (
     PredicateDecl, FunctionDecl, Action, DurativeAction, DerivedPredicate,
     Domain, FluentInit, TimedInit, Metric, Problem,
 )
+
+
+def conjuncts(formula: Optional[Formula]) -> list[Formula]:
+    """The conjuncts of ``formula``, nested ``and`` flattened, in source
+    order (iteratively): what a goal or precondition asks for outright.
+    ``None`` (no goal) has none."""
+    out, stack = [], [formula] if formula is not None else []
+    while stack:
+        node = stack.pop()
+        if isinstance(node, And):
+            stack.extend(reversed(node.args))
+        else:
+            out.append(node)
+    return out

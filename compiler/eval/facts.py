@@ -20,7 +20,7 @@ from __future__ import annotations
 import dataclasses
 import re
 from dataclasses import dataclass
-from typing import Mapping, Optional
+from typing import Mapping
 
 from .. import ir
 
@@ -83,21 +83,9 @@ def problem_facts(problem: ir.Problem) -> ProblemFacts:
     objects = tuple((o.name.casefold(), type_label(o.type)) for o in problem.objects)
     names = frozenset(n for n, _ in objects)
     facts = {_fact("init", element, names) for element in problem.init}
-    facts |= {_fact("goal", conjunct, names) for conjunct in conjuncts(problem.goal)}
+    facts |= {_fact("goal", conjunct, names) for conjunct in ir.conjuncts(problem.goal)}
     return ProblemFacts(objects, frozenset(facts), tuple(
         (o.name.casefold(), o.name) for o in problem.objects))
-
-
-def conjuncts(goal: Optional[ir.Formula]) -> list[ir.Formula]:
-    """The goal's conjuncts, nested ``and`` flattened, in source order."""
-    out, stack = [], [goal] if goal is not None else []
-    while stack:
-        node = stack.pop()
-        if isinstance(node, ir.And):
-            stack.extend(reversed(node.args))
-        else:
-            out.append(node)
-    return out
 
 
 def _fact(section: str, node, objects: frozenset[str]) -> Fact:

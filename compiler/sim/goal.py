@@ -34,10 +34,7 @@ def goal_holds(goal: ir.Formula | None, facts: Iterable[GroundAtom],
 def failed_conjuncts(goal: ir.Formula | None, facts: Iterable[GroundAtom],
                      objects: Mapping[str, tuple[str, ...]] | None = None) -> tuple[ir.Formula, ...]:
     """The top-level conjuncts of ``goal`` that do not hold (for a report)."""
-    if goal is None:
-        return ()
-    parts = goal.args if isinstance(goal, ir.And) else (goal,)
-    return tuple(p for p in parts if not goal_holds(p, facts, objects))
+    return tuple(p for p in ir.conjuncts(goal) if not goal_holds(p, facts, objects))
 
 
 def _evaluate(root: ir.Formula, facts, objects, binding0) -> bool:

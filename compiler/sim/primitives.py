@@ -139,14 +139,7 @@ def _lookup(grounding: Mapping[str, object], predicate: str):
 def _positive_atoms(formula: Optional[ir.Formula]) -> list[ir.Atom]:
     """The atoms a precondition asserts outright (top-level conjunction);
     anything else in it does not decide the motion and is skipped."""
-    out, stack = [], [formula] if formula is not None else []
-    while stack:
-        node = stack.pop()
-        if isinstance(node, ir.And):
-            stack.extend(reversed(node.args))
-        elif isinstance(node, ir.Atom):
-            out.append(node)
-    return out
+    return [node for node in ir.conjuncts(formula) if isinstance(node, ir.Atom)]
 
 
 def _effect_lists(effect: Optional[ir.Effect]) -> tuple[list[ir.Atom], list[ir.Atom]]:
