@@ -12,8 +12,9 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 "$OWL2PDDL" scene --domain all --variant all --seed 0 --count "$SEEDS" --suite "$work/suite"
 # The pipeline given each item's domain, as the paper's Table 2 is; with
-# SELECT=1 also selecting it from the instruction (step 1).  eval exits 1
-# when some items got no prediction: the table is still written.
+# SELECT=1 also selecting it from the instruction (step 1; an instruction it
+# finds no domain for scores 0).  eval exits 1 when some items could not be
+# asked (a remote model not reached): the table is still written.
 runs="given"
 "$OWL2PDDL" eval "$work/suite" --vlm offline --jobs 2 -o "$work/given" || [ $? -eq 1 ]
 if [ "${SELECT:-0}" = 1 ]; then
