@@ -94,6 +94,38 @@ def test_a_stack_of_one_colour_is_split_by_depth():
         assert dist <= TOLERANCE
 
 
+def test_a_block_that_the_block_on_it_half_hides_is_one_block():
+    """Seen from the side, the purple block under magenta shows its front
+    face and a sliver of its side face beside magenta: two purple pieces,
+    one block (they used to be counted as two purple blocks)."""
+    s = scene("blocksworld", "R", 29)
+    found = detector("blocksworld").detect(observe(s))
+    bodies = truth(s)
+    assert sorted(d.label for d in found) == sorted(b.colour for b in bodies)
+    for dist, d, b in matched(list(found), bodies):
+        assert dist <= TOLERANCE, (b.name, d.position, b.position)
+
+
+def test_two_blocks_of_one_colour_side_by_side_stay_two():
+    from owl2pddl.sim import catalogue
+    from owl2pddl.sim.render import render, scene_camera
+    from owl2pddl.sim.spec import Body, SceneSpec
+    from owl2pddl.sim.world import build_world
+
+    e = catalogue.BLOCK_EDGE
+    blocks = tuple(Body(f"b{i + 1}", "block", "box", catalogue.BLOCK.size,
+                        (0.0 + (e + 0.001) * i, 0.05, e / 2), colour="red", mass=0.1)
+                   for i in range(2))
+    camera = scene_camera()
+    with build_world(SceneSpec("blocksworld", "MO", 0, blocks)) as world:
+        assert world.settle()
+        frame = render(world, camera)
+    found = ClassicalDetector(["block"]).detect(Observation(frame.rgb, frame.depth, None, camera))
+    assert [d.label for d in found] == ["red", "red"]
+    for dist, _, _ in matched(list(found), list(blocks)):
+        assert dist <= TOLERANCE
+
+
 def test_same_colour_hanoi_disks_are_told_apart_by_size():
     s = scene("hanoi", "MO", 0)
     disks = [d for d in detector("hanoi").detect(observe(s)) if d.cls == "disk"]

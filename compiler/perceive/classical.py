@@ -27,6 +27,8 @@ count once) and gives no positions.
 """
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 from typing import Iterable, Optional
 
@@ -153,7 +155,7 @@ class ClassicalDetector:
             if model.kind == "rod":
                 continue
             if model.kind == "cube":
-                out += explain_cubes(clusters, model, z0)
+                out += explain_cubes(_merged(clusters, model, level=True), model, z0)
             elif model.kind == "ring":
                 for cluster in clusters:
                     out += explain_rings(cluster, model, z0, axes)
@@ -188,24 +190,44 @@ class ClassicalDetector:
         return out
 
 
-def _merged(clusters: list[Cluster], model: Model) -> list[Cluster]:
-    """Pieces of one container or shelf that something in front of it cut
-    apart, joined again: pieces join while together they still fit the
-    model's size (with a fifth to spare)."""
+def _merged(clusters: list[Cluster], model: Model, level: bool = False) -> list[Cluster]:
+    """Pieces of one body that something in front of it cut apart, joined
+    again: pieces of one colour join while together they still fit the
+    model's footprint (with a fifth to spare) and, with ``level``, while
+    their heights overlap (the two sides of a block that the block on top
+    of it half hides; two blocks of one colour in one column stay two)."""
     import numpy as np
 
     limit = sorted(model.size[:2], reverse=True)
     groups: list[Cluster] = []
-    for cluster in sorted(clusters, key=lambda c: -len(c.points)):
+    for cluster in sorted(clusters, key=lambda c: (-len(c.points), c.colour)):
         for i, group in enumerate(groups):
+            if group.colour != cluster.colour:
+                continue
+            if level and min(group.z_top, cluster.z_top) <= max(group.z_bot, cluster.z_bot):
+                continue
             joined = Cluster(group.colour, np.concatenate([group.points, cluster.points]))
-            _, _, lw = joined.footprint()
-            if all(m <= 1.2 * n for m, n in zip(sorted(lw, reverse=True), limit)):
+            if level:  # two faces of a block make an L: no wider than its top's diagonal
+                fits = _width(joined.points) <= 1.1 * math.hypot(*limit)
+            else:
+                _, _, lw = joined.footprint()
+                fits = all(m <= 1.2 * n for m, n in zip(sorted(lw, reverse=True), limit))
+            if fits:
                 groups[i] = joined
                 break
         else:
             groups.append(cluster)
     return groups
+
+
+def _width(points) -> float:
+    """The largest horizontal extent of ``points`` over directions 2 degrees
+    apart (their diameter, to within a twentieth of a percent)."""
+    import numpy as np
+
+    angles = np.radians(np.arange(0, 180, 2))
+    along = points[:, :2] @ np.stack([np.cos(angles), np.sin(angles)])
+    return float((along.max(axis=0) - along.min(axis=0)).max())
 
 
 def _order(d: Detection):

@@ -233,8 +233,12 @@ def explain_cubes(clusters: list[Cluster], model: Model, z0: float) -> list[Dete
     edge = model.size[2]
     columns: list[tuple[float, float, float]] = []  # (x, y, lowest base so far)
     out = []
-    for cluster in sorted(clusters, key=lambda c: (-c.z_top, c.colour)):
-        base = z0 + edge * round((cluster.z_bot - z0) / edge)
+    pieces = [piece for cluster in clusters for piece in _side_by_side(cluster, edge)]
+    for cluster in sorted(pieces, key=lambda c: (-c.z_top, c.colour, c.footprint()[0][1])):
+        if cluster.z_top - cluster.z_bot < edge / 2:  # its top face alone shows: one block
+            base = z0 + edge * max(0, round((cluster.z_top - z0) / edge) - 1)
+        else:
+            base = z0 + edge * round((cluster.z_bot - z0) / edge)
         count = max(1, round((cluster.z_top - base) / edge))
         centre, _, _ = cluster.footprint()
         column = next((i for i, (x, y, b) in enumerate(columns)
@@ -250,3 +254,23 @@ def explain_cubes(clusters: list[Cluster], model: Model, z0: float) -> list[Dete
         out += [Detection(model.cls, cluster.colour, _round((x, y, base + edge * (i + 0.5))),
                           _round((edge, edge, edge)), _score(fit)) for i in range(count)]
     return out
+
+
+def _side_by_side(cluster: Cluster, edge: float) -> list[Cluster]:
+    """``cluster`` cut into the blocks that stand side by side in it: a
+    footprint as many edges long and wide as it holds blocks each way (two
+    red blocks touching look like one red slab), cut evenly along its
+    rectangle's axes.  A cluster one block wide is itself."""
+    import numpy as np
+
+    centre, yaw, (length, width) = cluster.footprint()
+    n, m = max(1, round(length / edge)), max(1, round(width / edge))
+    if n == m == 1:
+        return [cluster]
+    xy = cluster.points[:, :2] - centre
+    u = xy @ np.array([math.cos(yaw), math.sin(yaw)])
+    v = xy @ np.array([-math.sin(yaw), math.cos(yaw)])
+    i = np.clip(((u / length + 0.5) * n).astype(int), 0, n - 1)
+    j = np.clip(((v / width + 0.5) * m).astype(int), 0, m - 1)
+    cells = [cluster.points[(i == a) & (j == b)] for a in range(n) for b in range(m)]
+    return [Cluster(cluster.colour, pts) for pts in cells if len(pts)]
