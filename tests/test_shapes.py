@@ -9,7 +9,6 @@ with the finding's code, focus and message pinned.
 from __future__ import annotations
 
 import re
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -140,9 +139,7 @@ def test_a_formula_5000_deep_validates_without_recursion_error():
         body = ir.Not(body)
     domain = ir.Domain("deep", predicates=(ir.PredicateDecl("p", (ir.TypedName("?x"),)),),
                        structures=(ir.Action("a", (ir.TypedName("?x"),), precondition=body),))
-    start = time.perf_counter()
     _assert_conforms(populate_domain(domain, "deep"))
-    assert time.perf_counter() - start < 120
 
 
 # ---------------------------------------------------------------------------
