@@ -98,19 +98,25 @@ def kb_location(args) -> str:
     return args.kb or str(bundled_kb_path())
 
 
+def vlm_options(pairs) -> dict[str, str]:
+    """``--vlm-option KEY=VALUE`` pairs as a dict (a later key wins)."""
+    from ..errors import Owl2PddlError
+
+    options = {}
+    for item in pairs:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise Owl2PddlError(f"--vlm-option wants KEY=VALUE, not {item!r}", "--vlm-option")
+        options[key.strip()] = value
+    return options
+
+
 def vlm_backend(args):
     """The backend named by --vlm, with its --vlm-option pairs, recorded
     when --record is given."""
-    from ..errors import Owl2PddlError
     from ..vlm.base import load_backend
 
-    options = {}
-    for item in args.vlm_option:
-        key, sep, value = item.partition("=")
-        if not sep or not key:
-            raise Owl2PddlError(f"--vlm-option wants KEY=VALUE, not {item!r}", "--vlm-option")
-        options[key.strip()] = value
-    backend = load_backend(args.vlm, **options)
+    backend = load_backend(args.vlm, **vlm_options(args.vlm_option))
     if getattr(args, "record", None):
         from ..vlm.recording import RecordingBackend
 

@@ -60,7 +60,6 @@ def _at_least_one(text: str) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import Owl2PddlError
     from ..eval.report import table, to_markdown, write_reports
     from ..eval.runner import PipelineSource, PredictionsDir, RunOptions, run_suite
     from ..eval.score import ScoreOptions
@@ -70,13 +69,10 @@ def run(args: argparse.Namespace) -> int:
     if args.predictions is not None:
         source = PredictionsDir(args.predictions, max_bytes=args.max_input_bytes)
     else:
-        options = {}
-        for text in args.vlm_option:
-            key, sep, value = text.partition("=")
-            if not sep or not key:
-                raise Owl2PddlError(f"expected KEY=VALUE, not {text!r}", "--vlm-option")
-            options[key] = value
-        source = PipelineSource(args.vlm, vlm_options=options, select=args.select)
+        from ._common import vlm_options
+
+        source = PipelineSource(args.vlm, vlm_options=vlm_options(args.vlm_option),
+                                select=args.select)
     options = RunOptions(jobs=args.jobs, score=ScoreOptions(
         plan=not args.no_plan, planner=args.planner, timeout=args.timeout))
     with _progress(len(suite.items)) as progress:
