@@ -99,14 +99,17 @@ def test_object_arrangement_scene_item_goes_in_and_comes_out():
     assert f"(in {item} {container})" not in second.facts
 
 
-@pytest.mark.parametrize("variant,seed", [("LO", 0), ("R", 1)])
+@pytest.mark.parametrize("variant,seed", [("LO", 0), ("R", 1), ("R", 21)])
 def test_object_arrangement_goal_is_carried_out_by_an_arm_mounted_for_the_whole_scene(
         variant, seed):
     """As ``owl2pddl run`` does it: one arm mounted for every body of the
     scene (not for the plan), the planner's plan for the scene's own goal.
     A crowded scene (long thin items among tall ones, containers, the
     shelf) is laid out for that: every item in reach of one base, with room
-    for the hand to grasp it and room where the goal puts it."""
+    for the hand to grasp it and room where the goal puts it.  (R 21 carries
+    a tomato across the front of the base, where the detour point the path
+    swings out to cannot be reached with the hand's yaw: the straight path
+    is taken instead.)"""
     from owl2pddl.plan import solve
     from owl2pddl.sim.layout import ARM_BASE
 

@@ -372,7 +372,9 @@ class Panda:
         to its base the arm folds up, and a straight path there swings its
         links low and fast."""
         via = self._via(self.tcp()[0], target)
-        if via is not None:
+        # A point the hand cannot reach with this yaw (the wrist at its
+        # limit there) is no detour: then the straight path it is.
+        if via is not None and self.reachable(via, yaw):
             return _chain(lambda: self._straight(via, yaw), lambda: self._straight(target, yaw))
         return self._straight(target, yaw)
 
