@@ -14,8 +14,9 @@ domain it used) and ``reasons`` (structured reasons, stage order).
 What counts as the system's answer, and what does not: a domain selection
 that refuses the instruction, a model that refuses or answers nonsense,
 every attempt spent on bad replies -- all are predictions of nothing and
-score 0.  A model that could not be reached (``transient`` transport
-failures, every attempt) gives no result, so the next run asks again.  The
+score 0.  When no attempt gave a problem and one of them could not reach
+the model (a ``transient`` transport failure), the item gets no result, so
+the next run asks again.  The
 pipeline writes its artefacts (prompts, replies, attempts) under
 ``out_dir``.  Nothing else of the pipeline is used here, so wiring it means
 changing this module only.
