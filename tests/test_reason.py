@@ -540,3 +540,26 @@ def test_a_long_foreign_list_is_one_group_and_no_deep_recursion(tbox):
     part = partition(module.triples)
     assert len([t for t in part.schema if isinstance(t[0], BNode)]) == 6000
     assert str(disjoint) not in part.groups and str(kb("bw/domain")) in part.groups
+
+
+def test_hermit_jvm_options_are_passed_and_put_back(monkeypatch):
+    """owlready2 starts `java` itself: our JVM options reach it through
+    JDK_JAVA_OPTIONS for the call only, a user's own options kept after
+    ours (so they win), and OWL2PDDL_JAVA_OPTIONS="" leaves the JVM alone."""
+    import os
+
+    from owl2pddl.check.reason_hermit import JAVA_OPTIONS, _jvm_options
+
+    monkeypatch.delenv("JDK_JAVA_OPTIONS", raising=False)
+    monkeypatch.delenv("OWL2PDDL_JAVA_OPTIONS", raising=False)
+    with _jvm_options():
+        assert os.environ["JDK_JAVA_OPTIONS"] == JAVA_OPTIONS
+    assert "JDK_JAVA_OPTIONS" not in os.environ
+    monkeypatch.setenv("JDK_JAVA_OPTIONS", "-Xmx1g")
+    with _jvm_options():
+        assert os.environ["JDK_JAVA_OPTIONS"] == f"{JAVA_OPTIONS} -Xmx1g"
+    assert os.environ["JDK_JAVA_OPTIONS"] == "-Xmx1g"
+    monkeypatch.delenv("JDK_JAVA_OPTIONS")
+    monkeypatch.setenv("OWL2PDDL_JAVA_OPTIONS", "")
+    with _jvm_options():
+        assert "JDK_JAVA_OPTIONS" not in os.environ

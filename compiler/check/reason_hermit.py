@@ -52,7 +52,8 @@ def run_hermit(documents: Sequence[bytes], *, want_types: bool = True) -> Hermit
     chatter = io.StringIO()
     world = owlready2.World()
     try:
-        with _scratch_tempdir(), contextlib.redirect_stdout(chatter), contextlib.redirect_stderr(chatter):
+        with _scratch_tempdir(), _jvm_options(), contextlib.redirect_stdout(chatter), \
+                contextlib.redirect_stderr(chatter):
             for k, data in enumerate(documents):
                 world.get_ontology(f"urn:owl2pddl:reason:part{k}#").load(
                     fileobj=io.BytesIO(data), format="ntriples")
@@ -72,6 +73,33 @@ def run_hermit(documents: Sequence[bytes], *, want_types: bool = True) -> Hermit
                              chatter.getvalue())
     finally:
         world.close()
+
+
+#: JVM options for HermiT's short runs: the client compiler alone and the
+#: serial collector start and finish a few-second job about a quarter
+#: sooner than the defaults (bench_lint).  ``OWL2PDDL_JAVA_OPTIONS``
+#: replaces them (empty: the JVM's defaults, e.g. for a very large KB).
+JAVA_OPTIONS = "-XX:TieredStopAtLevel=1 -XX:+UseSerialGC"
+
+
+@contextlib.contextmanager
+def _jvm_options():
+    """Hand ``JAVA_OPTIONS`` to the ``java`` that owlready2 starts, through
+    ``JDK_JAVA_OPTIONS`` (the launcher reads it; the user's own value is
+    kept, after ours, so it wins)."""
+    import os
+
+    ours = os.environ.get("OWL2PDDL_JAVA_OPTIONS", JAVA_OPTIONS).strip()
+    saved = os.environ.get("JDK_JAVA_OPTIONS")
+    if ours:
+        os.environ["JDK_JAVA_OPTIONS"] = f"{ours} {saved}" if saved else ours
+    try:
+        yield
+    finally:
+        if saved is None:
+            os.environ.pop("JDK_JAVA_OPTIONS", None)
+        else:
+            os.environ["JDK_JAVA_OPTIONS"] = saved
 
 
 @contextlib.contextmanager
