@@ -192,19 +192,19 @@ class ClassicalDetector:
 
 def _merged(clusters: list[Cluster], model: Model, level: bool = False) -> list[Cluster]:
     """Pieces of one body that something in front of it cut apart, joined
-    again: pieces of one colour join while together they still fit the
-    model's footprint (with a fifth to spare) and, with ``level``, while
-    their heights overlap (the two sides of a block that the block on top
-    of it half hides; two blocks of one colour in one column stay two)."""
+    again: pieces join while together they still fit the model's footprint
+    (with a fifth to spare) or, with ``level``, while they are of one
+    colour, their heights overlap and together they are no wider than the
+    top's diagonal (the two sides of a block that the block on top of it
+    half hides; two blocks of one colour in one column stay two)."""
     import numpy as np
 
     limit = sorted(model.size[:2], reverse=True)
     groups: list[Cluster] = []
     for cluster in sorted(clusters, key=lambda c: (-len(c.points), c.colour)):
         for i, group in enumerate(groups):
-            if group.colour != cluster.colour:
-                continue
-            if level and min(group.z_top, cluster.z_top) <= max(group.z_bot, cluster.z_bot):
+            if level and (group.colour != cluster.colour
+                          or min(group.z_top, cluster.z_top) <= max(group.z_bot, cluster.z_bot)):
                 continue
             joined = Cluster(group.colour, np.concatenate([group.points, cluster.points]))
             if level:  # two faces of a block make an L: no wider than its top's diagonal
