@@ -71,3 +71,21 @@ def test_a_grasp_lost_mid_action_is_perceived_and_planned_again(scene_dir, tmp_p
     second = json.loads((tmp_path / "out" / "attempt-02" / "execution.json").read_text())
     assert second["ok"] and second["ground_truth_goal_reached"]
     assert "[execute/" in (tmp_path / "out" / "attempt-02" / "prompt.txt").read_text()
+
+
+def test_scene_and_run_print_nothing_on_stderr_with_quiet(tmp_path):
+    """pybullet prints a build banner on stderr when first imported; in a
+    fresh process `owl2pddl scene` and `owl2pddl run --quiet` leave stderr
+    empty (the banner is swallowed at the import)."""
+    import subprocess
+    import sys
+
+    scene = tmp_path / "scene"
+    made = subprocess.run([sys.executable, "-m", "owl2pddl.cli", "scene", "--domain", "blocksworld",
+                           "--variant", "plain", "--seed", "1", "-o", str(scene)],
+                          capture_output=True, text=True, timeout=300)
+    assert made.returncode == 0 and made.stderr == "", made.stderr
+    ran = subprocess.run([sys.executable, "-m", "owl2pddl.cli", "run", "--scene", str(scene),
+                          "--no-check", "--quiet", "-o", str(tmp_path / "out")],
+                         capture_output=True, text=True, timeout=300)
+    assert ran.returncode == 0 and ran.stderr == "", ran.stderr

@@ -51,7 +51,9 @@ class Frame:
 
 def scene_camera() -> CameraModel:
     """The fixed camera every scene is rendered from."""
-    import pybullet as p
+    from .bullet import pybullet
+
+    p = pybullet()
 
     view = p.computeViewMatrix(list(EYE), list(TARGET), [0.0, 0.0, 1.0])
     projection = p.computeProjectionMatrixFOV(FOV_DEG, WIDTH / HEIGHT, NEAR, FAR)

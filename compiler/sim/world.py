@@ -108,7 +108,9 @@ class World:
 
 def build_world(spec: SceneSpec) -> World:
     """A fresh DIRECT client holding the table and every body of ``spec``."""
-    import pybullet as p
+    from .bullet import pybullet
+
+    p = pybullet()
 
     client = p.connect(p.DIRECT)
     try:
