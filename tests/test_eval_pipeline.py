@@ -7,6 +7,7 @@ out; only a model that cannot be reached leaves an item for a rerun."""
 from __future__ import annotations
 
 import json
+import shutil
 import socket
 from pathlib import Path
 
@@ -30,8 +31,6 @@ def scene_suite(tmp_path_factory) -> Path:
 
 
 def copy_suite(suite: Path, target: Path) -> Path:
-    import shutil
-
     shutil.copytree(suite, target)
     return target
 
@@ -57,7 +56,7 @@ def test_the_offline_backend_is_scored_on_every_item(tmp_path, scene_suite):
         assert (out / "items" / item / "pipeline" / "attempt-01" / "prompt.txt").is_file()
 
 
-def test_a_domain_selection_that_refuses_scores_0_and_is_counted(tmp_path, scene_suite, capsys):
+def test_a_domain_selection_that_refuses_scores_0_and_is_counted(tmp_path, scene_suite):
     suite = copy_suite(scene_suite, tmp_path / "suite")
     refused = sorted(p for p in suite.iterdir() if p.is_dir())[0]
     (refused / "instruction.txt").write_text("qwzx vlorp gnarfle\n")
@@ -83,8 +82,6 @@ def test_replies_that_never_parse_score_0(tmp_path, scene_suite):
     replies.write_text(json.dumps({"replies": ["I cannot see any blocks."] * 3}))
     suite = copy_suite(scene_suite, tmp_path / "suite")
     for extra in sorted(p for p in suite.iterdir() if p.is_dir())[1:]:
-        import shutil
-
         shutil.rmtree(extra)
     out = tmp_path / "out"
     assert main(["eval", str(suite), "--vlm", "replay", "--vlm-option", f"path={replies}",
